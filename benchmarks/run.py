@@ -140,6 +140,18 @@ def casadi_case(kw: dict[str, float], nodes: int) -> float:
     return float(opti.solve().value(big_t))
 
 
+def per_call_latency(kws: list[dict[str, float]]) -> np.ndarray:
+    """Wall time [s] of each single ``lipsl.predict`` call (``perf_counter_ns`` around it)."""
+    out = np.empty(len(kws))
+    clock = time.perf_counter_ns
+    predict = lipsl.predict
+    for i, kw in enumerate(kws):
+        t = clock()
+        predict(**kw)
+        out[i] = clock() - t
+    return out * 1e-9
+
+
 def memory_1e6(n: int) -> tuple[float, float]:
     """Peak traced allocation [MB] of one ``lipsl.predict`` batch of ``n`` cases, and RSS."""
     c = cases(n, seed=3)
@@ -187,19 +199,15 @@ def main(argv=None) -> int:
         )
         for kw in kws
     ]  # fmt: skip
-    ok = [_fast.predict_scalar(*x) is not None for x in args]
-    handled = [x for x, y in zip(args, ok, strict=True) if y]
-    handled_kw = [kw for kw, y in zip(kws, ok, strict=True) if y]
-    declined_kw = [kw for kw, y in zip(kws, ok, strict=True) if not y][: max(a.scalar // 50, 20)]
-    t = best_time(lambda: [lipsl.predict(**kw) for kw in handled_kw], a.repeat)
-    rows.append(("lipsl.predict scalar (fast path)", len(handled), t))
+    declined = sum(_fast.predict_scalar(*x) is None for x in args)
     t = best_time(lambda: [lipsl.predict(**kw) for kw in kws], a.repeat)
-    rows.append((f"lipsl.predict scalar, all ({1 - np.mean(ok):.1%} general engine)", a.scalar, t))
-    if declined_kw:
-        t = best_time(lambda: [lipsl.predict(**kw) for kw in declined_kw], 1)
-        rows.append(("lipsl.predict scalar (general engine)", len(declined_kw), t))
-    t = best_time(lambda: [_fast.predict_scalar(*x) for x in handled], a.repeat)
-    rows.append(("_fast.predict_scalar alone", len(handled), t))
+    rows.append((f"lipsl.predict scalar loop ({declined / a.scalar:.1%} declined)", a.scalar, t))
+    t = best_time(lambda: [_fast.predict_scalar(*x) for x in args], a.repeat)
+    rows.append(("_fast.predict_scalar alone", a.scalar, t))
+    one = [{k: np.array([v]) for k, v in kw.items()} for kw in kws[: max(a.scalar // 50, 20)]]
+    t = best_time(lambda: [lipsl.predict(**kw) for kw in one], 1)
+    rows.append(("lipsl.predict, batch of 1 (general engine)", len(one), t))
+    latency = per_call_latency(kws)
     ref = lipsl.predict(**sc)
     t0 = time.perf_counter()
     t_scipy = [scipy_case(kw) for kw in kws[: a.scipy]]
@@ -231,6 +239,16 @@ def main(argv=None) -> int:
         per = t / n
         print(f"{name:44s} {n:9d} {t:9.3f} {1 / per:12,.0f} {per * 1e6:10.2f} {per / base:9.1f}")
     print("(ratio = time per case / time per case of the lipsl.predict batch)")
+    q = np.percentile(latency, [50, 90, 99, 99.9]) * 1e6
+    print(
+        f"single lipsl.predict call: median {q[0]:.1f} us, p90 {q[1]:.1f} us, p99 {q[2]:.1f} us, "
+        f"p99.9 {q[3]:.1f} us, max {latency.max() * 1e6:.0f} us ({latency.size:,} calls)"
+    )
+    loop = [lipsl.predict(**kw).step_duration for kw in kws[: a.scipy]]
+    gap = np.max(
+        np.abs(np.array(loop) - ref.step_duration[: a.scipy]) / ref.step_duration[: a.scipy]
+    )
+    print(f"scalar calls vs batch: max relative difference of the duration {gap:.1e}")
     print(
         "scipy minimize_scalar finds lipsl's global duration (1e-5 rel.) in "
         f"{agree_scipy:.1%} of cases"

@@ -45,6 +45,13 @@ def call(**kw):
 
 
 def reference(full):
+    """The vectorised engine's answer (a batch of one case never takes the fast path)."""
+    kw = {k: v for k, v in full.items() if not (k == "max_step_length" and v is None)}
+    return lipsl.predict(**{**kw, "v0": np.array([kw["v0"]])})[0]
+
+
+def scalar(full):
+    """``lipsl.predict`` called with scalars (the fast path when it handles the case)."""
     kw = {k: v for k, v in full.items() if not (k == "max_step_length" and v is None)}
     return lipsl.predict(**kw)
 
@@ -67,7 +74,7 @@ def assert_same(fast, ref, full):
     assert fast["peak_torque"] == pytest.approx(ref.peak_torque, rel=1e-6, abs=torque_abs)
     assert fast["active_constraints"] == ref.active_constraints
     assert fast["feasible"] is True and fast["step_needed"] is True and fast["reason"] is None
-    assert fast["inputs"] == ref.inputs
+    assert fast["inputs"] == {**ref.inputs, "v0": float(ref.inputs["v0"])}
     assert list(fast["inputs"]) == list(ref.inputs)
     # what the hook returns serialises like the engine's prediction
     assert Prediction(**fast).to_dict().keys() == ref.to_dict().keys()
@@ -97,11 +104,14 @@ def test_random_general_states_match_predict(touchdown):
         if i % 3 == 0:
             kw["max_step_length"] = float(rng.uniform(0.4, 1.5))
         fast, full = call(**kw)
+        ref = reference(full)
         if fast is None:
+            # declined only where no step is needed or none is feasible
+            assert not (ref.feasible and ref.step_needed)
             continue
         handled += 1
-        assert_same(fast, reference(full), full)
-    assert handled >= 80  # the fast path is the common case
+        assert_same(fast, ref, full)
+    assert handled >= 100
 
 
 def test_duration_bounds_and_step_length_become_active():
@@ -144,20 +154,63 @@ def test_cost_is_the_closed_form_cost_at_the_optimum():
         assert float(j2) > float(jhat)
 
 
-def test_table_factor_reproduces_the_kernel_cost():
+def test_grid_values_are_the_closed_form_cost():
+    # the scan reads J(Theta_k) = F(z) . Q_k from the engine's table
     rng = np.random.default_rng(3)
     z = rng.normal(size=4)
+    feats = [z[i] * z[j] for i, j in ((0, 0), (1, 1), (2, 2), (3, 3))]
+    feats += [z[i] * z[j] for i, j in ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))]
     for free in (False, True):
-        tab = _fast._table(free, 100)
+        tab = _fast._grid_table(free, 100)
         for k in (1, 5, 13, 40, 100):
-            r = tab[k]
-            u = sum(a * b for a, b in zip(r[:4], z, strict=True))
-            v = 0.0 if free else sum(a * b for a, b in zip(r[4:], z, strict=True))
             th = k * lipsl.step.GRID_STEP
             ref = swing_cost(
                 th, *z, (z[0] + z[1]) * math.exp(th), touchdown="free" if free else "zero"
             )
-            assert u * u + v * v == pytest.approx(float(ref), rel=1e-9)
+            assert float(np.dot(tab[k], feats)) == pytest.approx(float(ref), rel=1e-9)
+
+
+# states whose cost has several discrete local minima on the engine's grid
+# (from tests/test_step.py, and a free-touchdown state that passes the capture point twice)
+MULTIMODAL = [
+    {"v0": 0.05, "swing_x0": 0.3, "swing_v0": -3.0, "min_duration": 0.05, "max_duration": 2.5},
+    {"v0": -0.2, "x0": 0.06, "swing_x0": -0.39, "swing_v0": 3.0, "max_duration": 4.0},
+    {"v0": -0.59, "x0": 0.09, "swing_x0": -0.11, "swing_v0": 0.4, "max_duration": 4.0},
+    # free touchdown: the free swing can pass through the capture point several times
+    {"v0": 0.29, "x0": -0.08, "swing_x0": 0.33, "swing_v0": -2.7, "touchdown_velocity": "free"},
+    {"v0": -0.15, "x0": 0.05, "swing_x0": 0.07, "swing_v0": -1.4, "touchdown_velocity": "free"},
+]
+
+
+def _discrete_minima(full):
+    """Discrete local minima of the engine's sampled sequence (independent count)."""
+    w = math.sqrt(full["gravity"] / full["pelvis_height"])
+    h = lipsl.step.GRID_STEP
+    lo, hi = w * full["min_duration"], w * full["max_duration"]
+    th = np.concatenate([[lo], np.arange(math.floor(lo / h) + 1, math.ceil(hi / h)) * h, [hi]])
+    z = (full["x0"], full["v0"] / w, full["swing_x0"], full["swing_v0"] / w)
+    j = swing_cost(th, *z, (z[0] + z[1]) * np.exp(th), touchdown=full["touchdown_velocity"])
+    j = np.concatenate([[np.inf], j, [np.inf]])
+    return int(np.count_nonzero((j[1:-1] < j[:-2]) & (j[1:-1] <= j[2:])))
+
+
+@pytest.mark.parametrize("case", MULTIMODAL)
+def test_several_local_minima_are_handled_like_the_engine(case):
+    fast, full = call(**{"min_duration": 0.05, "max_duration": 2.5, **case})
+    assert _discrete_minima(full) >= 2
+    assert fast is not None
+    assert_same(fast, reference(full), full)
+
+
+def test_declines_grids_beyond_the_table_and_enormous_states():
+    # Theta up to 9900: beyond the 4000 grid points handled here
+    fast, full = call(v0=0.4, pelvis_height=0.01, max_duration=10.0)
+    assert fast is None
+    assert scalar(full).step_duration == pytest.approx(reference(full).step_duration, rel=1e-9)
+    # |z|^2 of order 1e160: F . Q could overflow, the engine decides
+    fast, full = call(v0=1e80)
+    assert fast is None
+    assert scalar(full).step_duration == pytest.approx(0.52617, rel=1e-4)
 
 
 @pytest.mark.parametrize(

@@ -1,22 +1,23 @@
-r"""Scalar fast path of :func:`lipsl.predict` (pure Python ``math``, small tables).
+r"""Scalar fast path of :func:`lipsl.predict` (pure Python ``math`` plus one small product).
 
 For one case with the ``optimal`` family, point foot and no torque limit, this gives the
-answer of the vectorised engine (:mod:`lipsl.step`) in a few microseconds: no numpy array is
-created per call. It follows the same algorithm:
+answer of the vectorised engine (:mod:`lipsl.step`) in about ten microseconds, by the same
+algorithm, step for step, without the engine's per-call array set-up:
 
-1. the capture-step cost on the universal grid ``Theta_k = k`` :data:`lipsl.step.GRID_STEP`
-   is read from a lazily built table of its Cholesky factor: ``Jhat = u^2 + v^2`` with
-   ``u = U_k . z``, ``v = V_k . z`` and ``z = (x0, nu0, s0, sig0)`` (from
-   ``Jhat = d^T W^{-1} d``, ``d = A(Theta) z``, see :mod:`lipsl._kernels`);
-2. the grid is scanned with stride :data:`_STRIDE` (every point of the end cell when the
-   minimum is at an end) to find the discrete minimum of ``[J(lo), J(Theta_k).., J(hi)]``;
-3. the minimum is refined by the safeguarded Newton iteration of :mod:`lipsl.step` with the
-   analytic derivatives of :func:`lipsl.step.optimal_capture_cost`.
+1. the capture-step cost on every point ``Theta_k = k`` :data:`lipsl.step.GRID_STEP` strictly
+   inside ``[lo, hi]`` is one matrix-vector product of the engine's table of ``Q(Theta_k)``
+   with the ten quadratic monomials of ``z = (x0, nu0, s0, sig0)`` (``Jhat = z^T Q z``);
+2. where the sequence ``[J(lo), J(Theta_k).., J(hi)]`` falls then rises, Newton starts from
+   the parabola through its discrete minimum and the two neighbours; otherwise the best
+   :data:`lipsl.step._CANDIDATES` discrete local minima are refined and compared, with the
+   engine's tie rule (lower cost, or a tie and the shorter duration);
+3. Newton is the safeguarded iteration of :mod:`lipsl.step` with the analytic derivatives of
+   :func:`lipsl.step.optimal_capture_cost` (scalar twins :func:`_value`, :func:`_cost`).
 
 Whenever the case is not the plain one (other types, invalid values, no step needed, an
-infeasible step, more than one discrete minimum or a flat stretch on the coarse scan, a
-zero-cost free-touchdown step) it returns ``None`` and
-the caller falls back to the general engine, which also raises the usual errors.
+infeasible step, non-finite costs, a grid longer than :data:`_MAX_ROW` points) it returns
+``None`` and the caller falls back to the general engine, which also raises the usual
+errors.
 """
 
 from __future__ import annotations
@@ -24,22 +25,27 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+
 from . import step as _step
 from ._kernels import sinusoid_peak
 from .swing import MIN_SWING_DURATION
 
 __all__ = ["predict_scalar"]
 
-#: Coarse stride of the scan, in grid points.
-_STRIDE = 6
-#: Fall back when a coarse sample other than the minimum's neighbours is within this
-#: relative margin of the minimum (or a neighbour within the second one).
-_FLAT = 0.02
-_FLAT_NEAR = 1e-3
-_TABLES: dict[bool, list] = {}
+#: Largest grid index handled here (``Theta <= 200``); longer grids go to the engine.
+_MAX_ROW = 4000
+#: Table entries and ``|z|^2`` below these bounds keep ``F . Q`` finite.
+_BIG = 1e150
+_BIG_STATE = 1e150
+#: Cache ``{free: (table, first row not safely finite)}``.
+_GRIDS: dict[bool, tuple[np.ndarray, int]] = {}
 _NO_STEP = 1e-12  # lipsl.predict.NO_STEP_TOLERANCE
 _REL = 1e-9  # bound tolerance of the active-constraint test
 _INF = math.inf
+_dot = np.dot
+_array = np.array
+_count = np.count_nonzero
 
 
 def _x_minus_sin(x: float) -> float:
@@ -53,42 +59,24 @@ def _x_minus_sin(x: float) -> float:
     return x * x2 / 6.0 * acc
 
 
-def _gramian(theta: float, s: float, c: float) -> tuple[float, float, float, float]:
-    sc = s * c
-    if theta < 0.5:
-        w11 = 0.25 * _x_minus_sin(2.0 * theta)
-        det = 0.25 * _x_minus_sin(theta) * (theta + s)
-    else:
-        w11 = 0.5 * (theta - sc)
-        det = 0.25 * (theta - s) * (theta + s)
-    return w11, 0.5 * s * s, 0.5 * (theta + sc), det
+def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
+    """The engine's table of ``Q(k GRID_STEP)`` (:func:`lipsl.step._table`), rows ``<= k_max``.
 
-
-def _row(k: int, free: bool) -> tuple[float, ...]:
-    """Cholesky factor of ``Q(k h)``: ``(U0..U3)`` or ``(U0..U3, V0..V3)``."""
-    th = k * _step.GRID_STEP
-    big_e = math.exp(th)
-    e = 1.0 / big_e
-    c, s = math.cos(th), math.sin(th)
-    a1 = (0.75 * big_e - 0.25 * e + 0.5 * c, 0.75 * big_e + 0.25 * e + 0.5 * s, -c, -s)
-    a2 = (-0.25 * big_e + 0.25 * e - 0.5 * s, -0.25 * big_e - 0.25 * e + 0.5 * c, s, -c)
-    w11, w12, w22, det = _gramian(th, s, c)
-    if free:
-        f = 1.0 / math.sqrt(w11)
-        return tuple(f * x for x in a1)
-    fu = math.sqrt(w22 / det)
-    r = w12 / w22
-    fv = 1.0 / math.sqrt(w22)
-    return tuple(fu * (x - r * y) for x, y in zip(a1, a2, strict=True)) + tuple(fv * y for y in a2)
-
-
-def _table(free: bool, k_max: int) -> list:
-    tab = _TABLES.get(free)
-    if tab is None or len(tab) <= k_max:
-        size = max(k_max + 1, 2 * len(tab or ()), 128)
-        tab = [None] + [_row(k, free) for k in range(1, size)]
-        _TABLES[free] = tab
-    return tab
+    ``None`` beyond :data:`_MAX_ROW` or where the table is not safely finite (entries above
+    :data:`_BIG`, where ``F . Q`` could overflow): the engine handles those.
+    """
+    entry = _GRIDS.get(free)
+    if entry is None or entry[1] <= k_max:
+        if k_max > _MAX_ROW or (entry is not None and entry[0].shape[0] > k_max):
+            return None
+        tab = _step._table("optimal", "free" if free else "zero", k_max)
+        ok = np.isfinite(tab[1:]).all(axis=1) & (np.abs(tab[1:]).max(axis=1) < _BIG)
+        bad = np.flatnonzero(~ok)
+        entry = (tab, int(bad[0]) + 1 if bad.size else tab.shape[0])
+        _GRIDS[free] = entry
+        if entry[1] <= k_max:
+            return None
+    return entry[0]
 
 
 def _value(theta, a, bn, h0, h1, free):
@@ -218,15 +206,15 @@ def _parabola(tl, tc, tr, jl, jc, jr):
 
 
 def _search(lo, hi, z, args, free):
-    """Discrete minimum of the sampled sequence, then Newton; ``None`` if not unimodal.
+    """Global minimum over ``[lo, hi]``, as :func:`lipsl.step._uniform_chunk` finds it.
 
-    The sequence is ``S = [J(lo), J(Theta_k0), .., J(Theta_k1), J(hi)]`` of
-    :func:`lipsl.step._uniform_chunk`, scanned with stride :data:`_STRIDE`. Newton starts
-    from the parabola through the coarse minimum and its neighbours and converges to the
-    same stationary point as the engine. ``None`` (fall back) when the coarse sequence does
-    not fall then rise, when it is flat near the minimum (a shallow dip could hide between
-    samples), or for a zero-cost free-touchdown step (ties between such steps are settled
-    by the engine's full grid).
+    The sequence is ``S = [J(lo), J(Theta_k0), .., J(Theta_k1), J(hi)]`` (every grid point
+    strictly inside, one matrix-vector product with the engine's table). Where ``S`` falls
+    then rises its discrete minimum starts Newton from the parabola through it and its
+    neighbours; otherwise the :data:`lipsl.step._CANDIDATES` best discrete local minima are
+    refined and compared (:func:`_better`). The interval ends are candidates too. Returns
+    ``(theta, jhat, lam1, lam2)``, or ``None`` when the engine must decide (non-finite
+    values, a grid beyond the safely finite table, an enormous state).
     """
     h = _step.GRID_STEP
     k0 = math.ceil(lo / h)
@@ -237,104 +225,105 @@ def _search(lo, hi, z, args, free):
         k1 -= 1
     m = k1 - k0 + 1
     zx, zn, zs, zg = z
-    j_lo, *lam_lo = _value(lo, *args)
-    j_hi, *lam_hi = _value(hi, *args)
-    if not (math.isfinite(j_lo) and math.isfinite(j_hi)):
+    scale = zx * zx + zn * zn + zs * zs + zg * zg
+    if not scale < _BIG_STATE:
         return None
-    # S index i <-> grid k0 + i - 1 for 1 <= i <= m
+    j_lo, l1_lo, l2_lo = _value(lo, *args)
+    j_hi, l1_hi, l2_hi = _value(hi, *args)
+    if not (j_lo < _INF and j_hi < _INF):
+        return None
     if m > 0:
-        tab = _table(free, k1 + 1)
-        base = k0 - 1
-        rows = tab[k0 : k1 + 1 : _STRIDE]
-        idx = list(range(1, m + 1, _STRIDE))
-        if idx[-1] != m:
-            idx.append(m)
-            rows.append(tab[k1])
-        if free:
-            # J = u^2 with u = d1 / sqrt(W11) signed: a sign change is a zero-cost step,
-            # and zero-cost steps tie (the engine keeps the shortest): leave those to it
-            signed = [r0 * zx + r1 * zn + r2 * zs + r3 * zg for r0, r1, r2, r3 in rows]
-            if lam_lo[0] > 0:
-                if not (lam_hi[0] > 0 and min(signed) > 0):
-                    return None
-            elif not (lam_hi[0] < 0 and max(signed) < 0):
-                return None
-            coarse = [u * u for u in signed]
-        else:
-            coarse = [
-                (r0 * zx + r1 * zn + r2 * zs + r3 * zg) ** 2
-                + (r4 * zx + r5 * zn + r6 * zs + r7 * zg) ** 2
-                for r0, r1, r2, r3, r4, r5, r6, r7 in rows
-            ]
-    else:
-        coarse, idx = [], []
-    seq = [j_lo, *coarse, j_hi]
-    idx = [0, *idx, m + 1]
-    best = _unimodal_min(seq)
-    if best is None:
-        return None
-    # a flat stretch near the minimum can hide a shallow dip between coarse samples
-    jb = seq[best]
-    near = jb * (1.0 + _FLAT_NEAR)
-    if (best > 0 and seq[best - 1] <= near) or (best + 1 < len(seq) and seq[best + 1] <= near):
-        return None
-    others = seq[: max(best - 1, 0)] + seq[best + 2 :]
-    if others and min(others) <= jb * (1.0 + _FLAT):
-        return None
-    # Newton from the parabola through the coarse minimum and its coarse neighbours: it
-    # converges to the same stationary point as the engine's start on the full grid
-    nseq = len(seq)
-
-    def spos(i):
-        return lo if i <= 0 else hi if i >= m + 1 else (base + i) * h
-
-    if 0 < best < nseq - 1 or m == 0:
-        kl = idx[best - 1] if best > 0 else 0
-        kr = idx[best + 1] if best + 1 < nseq else m + 1
-        tl, tc, tr = spos(kl), spos(idx[best]), spos(kr)
-        jl = seq[best - 1] if best > 0 else _INF
-        jr = seq[best + 1] if best + 1 < nseq else _INF
-        start = _parabola(tl, tc, tr, jl, seq[best], jr)
-    else:
-        # minimum at an end: every grid point of the end cell (a stationary point can
-        # hide there while Newton from the end stops at once)
-        cell = range(0, idx[1] + 1) if best == 0 else range(idx[-2], m + 2)
-        local = [j_lo if i == 0 else j_hi if i == m + 1 else _jk(tab[base + i], z) for i in cell]
-        lbest = _unimodal_min(local)
-        if lbest is None:
+        tab = _grid_table(free, k1)
+        if tab is None:
             return None
-        kmin = cell[lbest]
-        jl = local[lbest - 1] if lbest > 0 else _INF
-        jr = local[lbest + 1] if lbest + 1 < len(local) else _INF
-        tl, tc, tr = spos(kmin - 1), spos(kmin), spos(kmin + 1)
-        start = _parabola(tl, tc, tr, jl, local[lbest], jr)
-    theta, jbest, lam1, lam2 = _newton(start, tl, tr, args)
-    scale = _step.TIE_ATOL * (zx * zx + zn * zn + zs * zs + zg * zg)
-    if free and jbest <= 1e6 * scale:
-        return None  # a zero-cost step hidden between grid points: ties again
-    for t_end, j_end, lam in ((lo, j_lo, lam_lo), (hi, j_hi, lam_hi)):
-        tol = _step.TIE_RTOL * max(j_end, jbest) + scale
-        if j_end < jbest - tol or (j_end <= jbest + tol and t_end < theta):
-            theta, jbest, (lam1, lam2) = t_end, j_end, lam
+        feats = (zx * zx, zn * zn, zs * zs, zg * zg, zx * zn, zx * zs, zx * zg, zn * zs, zn * zg)
+        grid = _dot(tab[k0 : k1 + 1], _array((*feats, zs * zg)))
+        rises = grid[1:] > grid[:-1]
+        g_first = grid.item(0)
+        g_last = grid.item(m - 1)
+        # rises of S: S_1 > S_0, the interior ones, S_{m+1} > S_m
+        r_first = g_first > j_lo
+        r_last = j_hi > g_last
+        inner = _count(rises)
+        count = r_first + inner + r_last
+        if r_first:
+            first = 0
+        elif inner:
+            first = int(rises.argmax()) + 1
+        else:
+            first = m if r_last else m + 1
+    else:
+        count = int(j_hi > j_lo)
+        first = 0 if count else 1
+    scale *= _step.TIE_ATOL
+    if count == m + 1 - first or count == 0:
+        # S falls then rises: one discrete minimum, at S index `first` (m + 1: the end)
+        k = m + 1 if count == 0 else first
+        if 2 <= k < m:  # the usual case: the minimum and its neighbours are grid points
+            tl, tc, tr = (k0 + k - 2) * h, (k0 + k - 1) * h, (k0 + k) * h
+            vl, vc, vr = grid.item(k - 2), grid.item(k - 1), grid.item(k)
+            found = _newton(_parabola(tl, tc, tr, vl, vc, vr), tl, tr, args)
+        else:
+            pos, val = _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid if m > 0 else None)
+            found = _refine(pos, val, args)
+    else:
+        found = _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale)
+    theta, jbest, lam1, lam2 = found
+    for t_end, j_end, a1, a2 in ((lo, j_lo, l1_lo, l2_lo), (hi, j_hi, l1_hi, l2_hi)):
+        if _better(t_end, j_end, theta, jbest, scale):
+            theta, jbest, lam1, lam2 = t_end, j_end, a1, a2
+    if not jbest < _INF:
+        return None
     return theta, jbest, lam1, lam2
 
 
-def _jk(r, z):
-    """``Jhat = (U . z)^2 + (V . z)^2`` from a table row."""
-    u = r[0] * z[0] + r[1] * z[1] + r[2] * z[2] + r[3] * z[3]
-    if len(r) == 4:
-        return u * u
-    v = r[4] * z[0] + r[5] * z[1] + r[6] * z[2] + r[7] * z[3]
-    return u * u + v * v
+def _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid):
+    """Positions and values of ``S`` at ``k - 1, k, k + 1`` (``inf`` outside ``S``)."""
+    h = _step.GRID_STEP
+    pos = []
+    val = []
+    for i in (k - 1, k, k + 1):
+        if i <= 0:
+            pos.append(lo)
+            val.append(j_lo if i == 0 else _INF)
+        elif i >= m + 1:
+            pos.append(hi)
+            val.append(j_hi if i == m + 1 else _INF)
+        else:
+            pos.append((k0 + i - 1) * h)
+            val.append(grid.item(i - 1))
+    return pos, val
 
 
-def _unimodal_min(seq):
-    """Index of the minimum of a sequence that falls then rises, else ``None``."""
-    best = seq.index(min(seq))
-    head, tail = seq[: best + 1], seq[best:]
-    if head != sorted(head, reverse=True) or tail != sorted(tail):
-        return None
+def _refine(pos, val, args):
+    """Newton from the parabola through three samples, inside their bracket."""
+    start = _parabola(*pos, *val)
+    return _newton(start, pos[0], pos[2], args)
+
+
+def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
+    """Scalar twin of :func:`lipsl.step._search` on ``[inf, S, inf]``."""
+    padded = np.empty(m + 4)
+    padded[0] = padded[-1] = _INF
+    padded[1] = j_lo
+    padded[2:-2] = grid
+    padded[-2] = j_hi
+    mid = padded[1:-1]
+    # discrete local minima, best first (ties: the earliest, like numpy.argmin)
+    where = np.flatnonzero((mid < padded[:-2]) & (mid <= padded[2:]))
+    best = None
+    for i in where[np.argsort(mid[where], kind="stable")][: _step._CANDIDATES].tolist():
+        pos, val = _s_pos_val(i, m, k0, lo, hi, j_lo, j_hi, grid)
+        found = _refine(pos, val, args)
+        if best is None or _better(found[0], found[1], best[0], best[1], scale):
+            best = found
     return best
+
+
+def _better(t, j, t_ref, j_ref, scale):
+    """Scalar twin of :func:`lipsl.step._better`: lower cost, or a tie and shorter."""
+    tol = _step.TIE_RTOL * max(j, j_ref) + scale
+    return j < j_ref - tol or (j <= j_ref + tol and t < t_ref)
 
 
 def _number(v) -> float | None:
@@ -404,22 +393,30 @@ def predict_scalar(
         return None
     if type(touchdown_velocity) is not str:
         return None
-    # plain finite floats pass inline (x - x == 0 only for finite x); others via _number
-    v0 = v0 if type(v0) is float and v0 - v0 == 0.0 else _number(v0)
-    x0 = x0 if type(x0) is float and x0 - x0 == 0.0 else _number(x0)
-    s0 = swing_x0 if type(swing_x0) is float and swing_x0 - swing_x0 == 0.0 else _number(swing_x0)
-    sv0 = swing_v0 if type(swing_v0) is float and swing_v0 - swing_v0 == 0.0 else _number(swing_v0)
-    z0 = _number(pelvis_height)
-    big_m = _number(body_mass)
-    m = _number(foot_mass)
-    g = _number(gravity)
-    t_min = _number(min_duration)
-    t_max = _number(max_duration)
-    if None in (v0, x0, s0, sv0, z0, big_m, m, g, t_min, t_max):
-        return None
-    if not (z0 > 0 and big_m > 0 and m > 0 and g > 0 and t_min > 0 and t_max > 0):
-        return None
-    if m >= big_m or t_min > t_max or t_min < MIN_SWING_DURATION:
+    s0, sv0, z0, big_m, m, g = swing_x0, swing_v0, pelvis_height, body_mass, foot_mass, gravity
+    t_min, t_max = min_duration, max_duration
+    # plain floats: one sum is finite only if every term is (an overflow merely declines)
+    plain = (
+        type(v0) is float
+        and type(x0) is float
+        and type(s0) is float
+        and type(sv0) is float
+        and type(z0) is float
+        and type(big_m) is float
+        and type(m) is float
+        and type(g) is float
+        and type(t_min) is float
+        and type(t_max) is float
+    )
+    if plain:
+        total = v0 + x0 + s0 + sv0 + z0 + big_m + m + g + t_min + t_max
+        plain = total - total == 0.0
+    if not plain:
+        values = [_number(v) for v in (v0, x0, s0, sv0, z0, big_m, m, g, t_min, t_max)]
+        if None in values:
+            return None
+        v0, x0, s0, sv0, z0, big_m, m, g, t_min, t_max = values
+    if not (z0 > 0.0 and big_m > m > 0.0 and g > 0.0 and t_max >= t_min >= MIN_SWING_DURATION):
         return None
     w = math.sqrt(g / z0)
     nu0 = v0 / w
@@ -464,14 +461,11 @@ def predict_scalar(
         "gravity": g,
         "min_duration": t_min,
         "max_duration": t_max,
+        "max_step_length": None if max_step_length is None else lmax,
+        "max_torque": None,
+        "trajectory": "optimal",
+        "touchdown_velocity": touchdown_velocity,
     }
-    if max_step_length is not None:
-        inputs["max_step_length"] = lmax
-    else:
-        inputs["max_step_length"] = None
-    inputs["max_torque"] = None
-    inputs["trajectory"] = "optimal"
-    inputs["touchdown_velocity"] = touchdown_velocity
     return {
         "step_duration": duration,
         "step_position": position,

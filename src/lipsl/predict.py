@@ -333,7 +333,7 @@ def predict(
         # scalar fast path (pure Python, lipsl._fast); it declines (None) every case it does
         # not handle, including every invalid input, which then meets the checks below
         fast = predict_scalar(
-            v0,
+            DEFAULTS["v0"] if v0 is _V0_DEFAULT else v0,
             x0,
             swing_x0,
             swing_v0,

@@ -76,12 +76,14 @@ _CANDIDATES = 3
 TIE_RTOL = 1e-11
 #: Absolute tie tolerance per unit ``|z|^2 = x0^2 + nu0^2 + s0^2 + sig0^2`` [-].
 TIE_ATOL = 1e-18
-#: Grid cells (cases x grid points) per chunk, to bound memory and stay in cache.
-_CELLS = 1 << 19
+#: Grid cells (cases x grid points) per chunk: large enough that the per-chunk Python work
+#: (which holds the GIL and so limits the thread scaling) stays small, small enough to bound
+#: memory (about 20 MB per chunk).
+_CELLS = 1 << 21
 #: Rows per matrix product (BLAS is markedly faster on these small blocks).
 _MATMUL_ROWS = 1024
 #: Largest number of cases per chunk.
-_CHUNK = 1 << 13
+_CHUNK = 1 << 15
 _TABLES: dict[tuple[str, str], np.ndarray] = {}
 _LOCK = threading.Lock()
 
