@@ -140,15 +140,20 @@ def casadi_case(kw: dict[str, float], nodes: int) -> float:
     return float(opti.solve().value(big_t))
 
 
-def per_call_latency(kws: list[dict[str, float]]) -> np.ndarray:
-    """Wall time [s] of each single ``lipsl.predict`` call (``perf_counter_ns`` around it)."""
-    out = np.empty(len(kws))
+def per_call_latency(kws: list[dict[str, float]], repeat: int) -> np.ndarray:
+    """Wall time [s] of each single ``lipsl.predict`` call, the best of ``repeat`` passes.
+
+    Each call is timed alone (``perf_counter_ns`` around it); the minimum over the passes
+    removes interruptions by other processes and the garbage collector.
+    """
+    out = np.full(len(kws), np.inf)
     clock = time.perf_counter_ns
     predict = lipsl.predict
-    for i, kw in enumerate(kws):
-        t = clock()
-        predict(**kw)
-        out[i] = clock() - t
+    for _ in range(repeat):
+        for i, kw in enumerate(kws):
+            t = clock()
+            predict(**kw)
+            out[i] = min(out[i], clock() - t)
     return out * 1e-9
 
 
@@ -207,8 +212,9 @@ def main(argv=None) -> int:
     one = [{k: np.array([v]) for k, v in kw.items()} for kw in kws[: max(a.scalar // 50, 20)]]
     t = best_time(lambda: [lipsl.predict(**kw) for kw in one], 1)
     rows.append(("lipsl.predict, batch of 1 (general engine)", len(one), t))
-    latency = per_call_latency(kws)
+    latency = per_call_latency(kws, a.repeat)
     ref = lipsl.predict(**sc)
+    scipy_case(kws[0])  # imports, outside the timing
     t0 = time.perf_counter()
     t_scipy = [scipy_case(kw) for kw in kws[: a.scipy]]
     rows.append(("scipy minimize_scalar loop", a.scipy, time.perf_counter() - t0))
@@ -218,6 +224,7 @@ def main(argv=None) -> int:
     )
     casadi_note = ""
     try:
+        casadi_case(kws[0], a.nodes)  # imports, outside the timing
         t0 = time.perf_counter()
         t_cas = [casadi_case(kw, a.nodes) for kw in kws[: a.casadi]]
         rows.append(
@@ -242,7 +249,8 @@ def main(argv=None) -> int:
     q = np.percentile(latency, [50, 90, 99, 99.9]) * 1e6
     print(
         f"single lipsl.predict call: median {q[0]:.1f} us, p90 {q[1]:.1f} us, p99 {q[2]:.1f} us, "
-        f"p99.9 {q[3]:.1f} us, max {latency.max() * 1e6:.0f} us ({latency.size:,} calls)"
+        f"p99.9 {q[3]:.1f} us, max {latency.max() * 1e6:.0f} us ({latency.size:,} cases, "
+        f"best of {a.repeat} passes each)"
     )
     loop = [lipsl.predict(**kw).step_duration for kw in kws[: a.scipy]]
     gap = np.max(
