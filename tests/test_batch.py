@@ -7,7 +7,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 import lipsl
-from lipsl import step
+from lipsl import _duration_search, step
+from lipsl.capture_cost import _PAIRS
 from lipsl.swing import swing_cost
 
 W = math.sqrt(9.81 / 0.9275)
@@ -52,7 +53,7 @@ def test_quadratic_form_reproduces_the_cost():
         for touchdown in ("zero", "free"):
             q = step.capture_quadratic_form(th, family=family, touchdown=touchdown)
             z = rng.normal(size=4)
-            feats = np.array([z[i] * z[j] for i, j in step._PAIRS])
+            feats = np.array([z[i] * z[j] for i, j in _PAIRS])
             direct = capture_cost(th, *z, family=family, touchdown=touchdown)
             np.testing.assert_allclose(q @ feats, direct, rtol=1e-9, atol=1e-12)
 
@@ -201,7 +202,7 @@ def test_chunks_and_threads_do_not_change_the_result(monkeypatch):
     hi = lo + 3.0
     ref = step.minimize_duration(lo, hi, *z)
     monkeypatch.setattr(step, "_CHUNK", 257)
-    monkeypatch.setattr(step, "_MATMUL_ROWS", 100)
+    monkeypatch.setattr(_duration_search, "_MATMUL_ROWS", 100)
     for threads in ("1", "2"):
         monkeypatch.setenv("LIPSL_NUM_THREADS", threads)
         out = step.minimize_duration(lo, hi, *z)

@@ -1,18 +1,18 @@
 r"""Scalar fast path of :func:`lipsl.predict` (pure Python ``math`` plus one small product).
 
 For one case with the ``optimal`` family, point foot and no torque limit, this gives the
-answer of the vectorised engine (:mod:`lipsl.step`) in about ten microseconds, by the same
-algorithm, step for step, without the engine's per-call array set-up:
+answer of the vectorised engine (:mod:`lipsl.step`) in about 13 µs (median, see benchmarks/)
+by the same algorithm, step for step, without the engine's per-call array set-up:
 
 1. the capture-step cost on every point ``Theta_k = k`` :data:`lipsl.step.GRID_STEP` strictly
    inside ``[lo, hi]`` is one matrix-vector product of the engine's table of ``Q(Theta_k)``
    with the ten quadratic monomials of ``z = (x0, nu0, s0, sig0)`` (``Jhat = z^T Q z``);
 2. where the sequence ``[J(lo), J(Theta_k).., J(hi)]`` falls then rises, Newton starts from
    the parabola through its discrete minimum and the two neighbours; otherwise the best
-   :data:`lipsl.step._CANDIDATES` discrete local minima are refined and compared, with the
-   engine's tie rule (lower cost, or a tie and the shorter duration);
+   ``_CANDIDATES`` discrete local minima are refined and compared, with the engine's tie rule
+   (lower cost, or a tie and the shorter duration), as in :mod:`lipsl._duration_search`;
 3. Newton is the safeguarded iteration of :mod:`lipsl.step` with the analytic derivatives of
-   :func:`lipsl.step.optimal_capture_cost` (scalar twins :func:`_value`, :func:`_cost`).
+   :func:`lipsl.step.optimal_capture_cost` (scalar twins in :mod:`lipsl._scalar_cost`).
 
 Whenever the case is not the plain one (other types, invalid values, no step needed, an
 infeasible step, non-finite costs, a grid longer than :data:`_MAX_ROW` points) it returns
@@ -27,8 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from . import step as _step
+from . import _duration_search as _search_engine
 from ._kernels import sinusoid_peak
+from ._scalar_cost import value as _value
+from ._scalar_cost import with_derivatives as _cost
 from .swing import MIN_SWING_DURATION
 
 __all__ = ["predict_scalar"]
@@ -48,19 +50,8 @@ _array = np.array
 _count = np.count_nonzero
 
 
-def _x_minus_sin(x: float) -> float:
-    """``x - sin x`` without cancellation (series for ``x < 1``)."""
-    if x >= 1.0:
-        return x - math.sin(x)
-    x2 = x * x
-    acc = 1.0
-    for k in (342.0, 272.0, 210.0, 156.0, 110.0, 72.0, 42.0, 20.0):
-        acc = 1.0 - x2 / k * acc
-    return x * x2 / 6.0 * acc
-
-
 def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
-    """The engine's table of ``Q(k GRID_STEP)`` (:func:`lipsl.step._table`), rows ``<= k_max``.
+    """The engine's table of ``Q(k GRID_STEP)`` (``_duration_search._table``), rows ``<= k_max``.
 
     ``None`` beyond :data:`_MAX_ROW` or where the table is not safely finite (entries above
     :data:`_BIG`, where ``F . Q`` could overflow): the engine handles those.
@@ -69,7 +60,7 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
     if entry is None or entry[1] <= k_max:
         if k_max > _MAX_ROW or (entry is not None and entry[0].shape[0] > k_max):
             return None
-        tab = _step._table("optimal", "free" if free else "zero", k_max)
+        tab = _search_engine._table("optimal", "free" if free else "zero", k_max)
         ok = np.isfinite(tab[1:]).all(axis=1) & (np.abs(tab[1:]).max(axis=1) < _BIG)
         bad = np.flatnonzero(~ok)
         entry = (tab, int(bad[0]) + 1 if bad.size else tab.shape[0])
@@ -79,100 +70,14 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
     return entry[0]
 
 
-def _value(theta, a, bn, h0, h1, free):
-    """Closed-form ``Jhat`` and ``lambda`` of :func:`lipsl.step.optimal_capture_cost`.
-
-    ``a = 3/4 xi0`` and ``bn = N/2`` [m]; returns ``(jhat, lam1, lam2)``.
-    """
-    big_e = math.exp(theta)
-    c = math.cos(theta)
-    s = math.sin(theta)
-    aa = a * big_e
-    b = bn / big_e
-    d1 = aa - b - h0 * c - h1 * s
-    if theta < 0.5:
-        w11 = 0.25 * _x_minus_sin(2.0 * theta)
-        det = 0.25 * _x_minus_sin(theta) * (theta + s)
-    else:
-        w11 = 0.5 * (theta - s * c)
-        det = 0.25 * (theta - s) * (theta + s)
-    if free:
-        lam1 = d1 / w11
-        return lam1 * d1, lam1, 0.0
-    d2 = b + h0 * s - h1 * c - aa / 3.0
-    w12 = 0.5 * s * s
-    w22 = theta - w11
-    lam1 = (w22 * d1 - w12 * d2) / det
-    lam2 = (w11 * d2 - w12 * d1) / det
-    return lam1 * d1 + lam2 * d2, lam1, lam2
-
-
-def _cost(theta, a, bn, h0, h1, free):
-    """``Jhat``, ``Jhat'``, ``Jhat''``, ``lambda`` and ``lambda'`` at ``theta``.
-
-    Twin of :func:`lipsl.step.optimal_capture_cost` (same formulas, scalar ``math``).
-    """
-    big_e = math.exp(theta)
-    c = math.cos(theta)
-    s = math.sin(theta)
-    aa = a * big_e
-    b = bn / big_e
-    p = h0 * c + h1 * s
-    q = h0 * s - h1 * c
-    d1 = aa - b - p
-    d1p = aa + b + q
-    if theta < 0.5:
-        w11 = 0.25 * _x_minus_sin(2.0 * theta)
-        det = 0.25 * _x_minus_sin(theta) * (theta + s)
-    else:
-        w11 = 0.5 * (theta - s * c)
-        det = 0.25 * (theta - s) * (theta + s)
-    if free:
-        lam1 = d1 / w11
-        beta = s * lam1
-        lam1p = (d1p - s * beta) / w11
-        return (
-            lam1 * d1,
-            2.0 * d1p * lam1 - beta * beta,
-            2.0 * ((aa - b + p) * lam1 + d1p * lam1p - beta * (c * lam1 + s * lam1p)),
-            lam1,
-            0.0,
-            lam1p,
-            0.0,
-        )
-    a3 = aa / 3.0
-    d2 = b + q - a3
-    d2p = p - a3 - b
-    w12 = 0.5 * s * s
-    w22 = theta - w11
-    lam1 = (w22 * d1 - w12 * d2) / det
-    lam2 = (w11 * d2 - w12 * d1) / det
-    beta = s * lam1 + c * lam2
-    e1 = d1p - s * beta
-    e2 = d2p - c * beta
-    lam1p = (w22 * e1 - w12 * e2) / det
-    lam2p = (w11 * e2 - w12 * e1) / det
-    betap = c * lam1 - s * lam2 + s * lam1p + c * lam2p
-    return (
-        lam1 * d1 + lam2 * d2,
-        2.0 * (d1p * lam1 + d2p * lam2) - beta * beta,
-        2.0
-        * ((aa - b + p) * lam1 + (b - q - a3) * lam2 + d1p * lam1p + d2p * lam2p - beta * betap),
-        lam1,
-        lam2,
-        lam1p,
-        lam2p,
-    )
-
-
 def _newton(theta, lo, hi, args):
-    """Scalar twin of :func:`lipsl.step._newton`; returns ``(theta, jhat, lam1, lam2)``.
+    """Scalar twin of :func:`lipsl._duration_search._newton`; returns ``(theta, jhat, lam1, lam2)``.
 
     At a converged step the multipliers are advanced to the new point to first order
     (error of order the square of the step, ~1e-10 at the stopping tolerance).
     """
-    tol = _step._STEP_TOL["optimal"]
-    for _ in range(_step._MAX_ITERATIONS):
+    tol = _search_engine._STEP_TOL["optimal"]
+    for _ in range(_search_engine._MAX_ITERATIONS):
         j, g, c, l1, l2, l1p, l2p = _cost(theta, *args)
         if j != j:
             j = _INF
@@ -192,7 +97,7 @@ def _newton(theta, lo, hi, args):
 
 
 def _parabola(tl, tc, tr, jl, jc, jr):
-    """Scalar twin of :func:`lipsl.step._parabola` (start point only)."""
+    """Scalar twin of :func:`lipsl._duration_search._parabola` (start point only)."""
     try:
         s1 = (jc - jl) / (tc - tl)
         s2 = (jr - jc) / (tr - tc)
@@ -206,17 +111,17 @@ def _parabola(tl, tc, tr, jl, jc, jr):
 
 
 def _search(lo, hi, z, args, free):
-    """Global minimum over ``[lo, hi]``, as :func:`lipsl.step._uniform_chunk` finds it.
+    """Global minimum over ``[lo, hi]``, as :func:`lipsl._duration_search._uniform_chunk` finds it.
 
     The sequence is ``S = [J(lo), J(Theta_k0), .., J(Theta_k1), J(hi)]`` (every grid point
     strictly inside, one matrix-vector product with the engine's table). Where ``S`` falls
     then rises its discrete minimum starts Newton from the parabola through it and its
-    neighbours; otherwise the :data:`lipsl.step._CANDIDATES` best discrete local minima are
-    refined and compared (:func:`_better`). The interval ends are candidates too. Returns
+    neighbours; otherwise the ``_CANDIDATES`` best discrete local minima are refined and
+    compared (:func:`_better`). The interval ends are candidates too. Returns
     ``(theta, jhat, lam1, lam2)``, or ``None`` when the engine must decide (non-finite
     values, a grid beyond the safely finite table, an enormous state).
     """
-    h = _step.GRID_STEP
+    h = _search_engine.GRID_STEP
     k0 = math.ceil(lo / h)
     k1 = math.floor(hi / h)
     if k0 * h <= lo:
@@ -255,7 +160,7 @@ def _search(lo, hi, z, args, free):
     else:
         count = int(j_hi > j_lo)
         first = 0 if count else 1
-    scale *= _step.TIE_ATOL
+    scale *= _search_engine.TIE_ATOL
     if count == m + 1 - first or count == 0:
         # S falls then rises: one discrete minimum, at S index `first` (m + 1: the end)
         k = m + 1 if count == 0 else first
@@ -279,7 +184,7 @@ def _search(lo, hi, z, args, free):
 
 def _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid):
     """Positions and values of ``S`` at ``k - 1, k, k + 1`` (``inf`` outside ``S``)."""
-    h = _step.GRID_STEP
+    h = _search_engine.GRID_STEP
     pos = []
     val = []
     for i in (k - 1, k, k + 1):
@@ -302,7 +207,7 @@ def _refine(pos, val, args):
 
 
 def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
-    """Scalar twin of :func:`lipsl.step._search` on ``[inf, S, inf]``."""
+    """Scalar twin of :func:`lipsl._duration_search._search` on ``[inf, S, inf]``."""
     padded = np.empty(m + 4)
     padded[0] = padded[-1] = _INF
     padded[1] = j_lo
@@ -312,7 +217,7 @@ def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
     # discrete local minima, best first (ties: the earliest, like numpy.argmin)
     where = np.flatnonzero((mid < padded[:-2]) & (mid <= padded[2:]))
     best = None
-    for i in where[np.argsort(mid[where], kind="stable")][: _step._CANDIDATES].tolist():
+    for i in where[np.argsort(mid[where], kind="stable")][: _search_engine._CANDIDATES].tolist():
         pos, val = _s_pos_val(i, m, k0, lo, hi, j_lo, j_hi, grid)
         found = _refine(pos, val, args)
         if best is None or _better(found[0], found[1], best[0], best[1], scale):
@@ -321,8 +226,8 @@ def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
 
 
 def _better(t, j, t_ref, j_ref, scale):
-    """Scalar twin of :func:`lipsl.step._better`: lower cost, or a tie and shorter."""
-    tol = _step.TIE_RTOL * max(j, j_ref) + scale
+    """Scalar twin of :func:`lipsl._duration_search._better`: lower cost, or a tie and shorter."""
+    tol = _search_engine.TIE_RTOL * max(j, j_ref) + scale
     return j < j_ref - tol or (j <= j_ref + tol and t < t_ref)
 
 

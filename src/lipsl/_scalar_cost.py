@@ -1,0 +1,111 @@
+r"""Scalar closed forms of the capture-step cost for the fast path (plain ``math``).
+
+Scalar twins of :func:`lipsl.capture_cost.optimal_capture_cost` (same formulas, same
+cancellation-free Gramian for ``Theta < 0.5``): :func:`value` gives ``Jhat`` and the
+multipliers ``lambda``; :func:`with_derivatives` adds ``Jhat'``, ``Jhat''`` and ``lambda'``.
+Their arguments are ``a = 3/4 xi0``, ``bn = N/2`` and ``h0, h1`` [m] of the fast path
+(:mod:`lipsl._fast`), and ``free`` for the free-touchdown condition.
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["value", "with_derivatives"]
+
+
+def _x_minus_sin(x: float) -> float:
+    """``x - sin x`` without cancellation (series for ``x < 1``)."""
+    if x >= 1.0:
+        return x - math.sin(x)
+    x2 = x * x
+    acc = 1.0
+    for k in (342.0, 272.0, 210.0, 156.0, 110.0, 72.0, 42.0, 20.0):
+        acc = 1.0 - x2 / k * acc
+    return x * x2 / 6.0 * acc
+
+
+def value(theta, a, bn, h0, h1, free):
+    """Closed-form ``Jhat`` and ``lambda`` of :func:`lipsl.step.optimal_capture_cost`.
+
+    ``a = 3/4 xi0`` and ``bn = N/2`` [m]; returns ``(jhat, lam1, lam2)``.
+    """
+    big_e = math.exp(theta)
+    c = math.cos(theta)
+    s = math.sin(theta)
+    aa = a * big_e
+    b = bn / big_e
+    d1 = aa - b - h0 * c - h1 * s
+    if theta < 0.5:
+        w11 = 0.25 * _x_minus_sin(2.0 * theta)
+        det = 0.25 * _x_minus_sin(theta) * (theta + s)
+    else:
+        w11 = 0.5 * (theta - s * c)
+        det = 0.25 * (theta - s) * (theta + s)
+    if free:
+        lam1 = d1 / w11
+        return lam1 * d1, lam1, 0.0
+    d2 = b + h0 * s - h1 * c - aa / 3.0
+    w12 = 0.5 * s * s
+    w22 = theta - w11
+    lam1 = (w22 * d1 - w12 * d2) / det
+    lam2 = (w11 * d2 - w12 * d1) / det
+    return lam1 * d1 + lam2 * d2, lam1, lam2
+
+
+def with_derivatives(theta, a, bn, h0, h1, free):
+    """``Jhat``, ``Jhat'``, ``Jhat''``, ``lambda`` and ``lambda'`` at ``theta``.
+
+    Twin of :func:`lipsl.step.optimal_capture_cost` (same formulas, scalar ``math``).
+    """
+    big_e = math.exp(theta)
+    c = math.cos(theta)
+    s = math.sin(theta)
+    aa = a * big_e
+    b = bn / big_e
+    p = h0 * c + h1 * s
+    q = h0 * s - h1 * c
+    d1 = aa - b - p
+    d1p = aa + b + q
+    if theta < 0.5:
+        w11 = 0.25 * _x_minus_sin(2.0 * theta)
+        det = 0.25 * _x_minus_sin(theta) * (theta + s)
+    else:
+        w11 = 0.5 * (theta - s * c)
+        det = 0.25 * (theta - s) * (theta + s)
+    if free:
+        lam1 = d1 / w11
+        beta = s * lam1
+        lam1p = (d1p - s * beta) / w11
+        return (
+            lam1 * d1,
+            2.0 * d1p * lam1 - beta * beta,
+            2.0 * ((aa - b + p) * lam1 + d1p * lam1p - beta * (c * lam1 + s * lam1p)),
+            lam1,
+            0.0,
+            lam1p,
+            0.0,
+        )
+    a3 = aa / 3.0
+    d2 = b + q - a3
+    d2p = p - a3 - b
+    w12 = 0.5 * s * s
+    w22 = theta - w11
+    lam1 = (w22 * d1 - w12 * d2) / det
+    lam2 = (w11 * d2 - w12 * d1) / det
+    beta = s * lam1 + c * lam2
+    e1 = d1p - s * beta
+    e2 = d2p - c * beta
+    lam1p = (w22 * e1 - w12 * e2) / det
+    lam2p = (w11 * e2 - w12 * e1) / det
+    betap = c * lam1 - s * lam2 + s * lam1p + c * lam2p
+    return (
+        lam1 * d1 + lam2 * d2,
+        2.0 * (d1p * lam1 + d2p * lam2) - beta * beta,
+        2.0
+        * ((aa - b + p) * lam1 + (b - q - a3) * lam2 + d1p * lam1p + d2p * lam2p - beta * betap),
+        lam1,
+        lam2,
+        lam1p,
+        lam2p,
+    )
