@@ -9,14 +9,13 @@ The object API underneath (:class:`lipsl.Body`, :class:`lipsl.LiftoffState`,
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ._fast import predict_scalar
 from ._validation import InputError, UnknownArgument, check_choice, check_finite, check_positive
+from .prediction import _OBJ, RESULT_FIELDS, Prediction, _is_obj, _unwrap
 from .swing import FAMILIES, MIN_SWING_DURATION, TOUCHDOWN
 
 __all__ = ["DEFAULTS", "NO_STEP_TOLERANCE", "RESULT_FIELDS", "Prediction", "predict"]
@@ -41,166 +40,6 @@ class _DefaultV0(float):
 
 
 _V0_DEFAULT = _DefaultV0(DEFAULTS["v0"])
-
-
-@dataclass(frozen=True)
-class Prediction:
-    """Optimal recovery step(s); attributes are floats for scalar input, arrays otherwise.
-
-    Attributes
-    ----------
-    step_duration : float or ndarray
-        Optimal swing duration T* [s] (NaN where infeasible or no step is needed).
-    step_position : float or ndarray
-        Landing point x* = xi(T*) [m from the stance foot].
-    step_length : float or ndarray
-        Landing point minus swing-foot lift-off position [m].
-    cost : float or ndarray
-        Swing actuation J = int tau^2 dt [N^2 m^2 s] (0 when no step is needed).
-    peak_torque : float or ndarray
-        max |tau| during the swing [N m].
-    capture_point_at_touchdown : float or ndarray
-        xi(T*) [m]; equals ``step_position`` for the point-foot one-step capture.
-    feasible : bool or ndarray
-        A step satisfying every constraint exists (True when no step is needed).
-    step_needed : bool or ndarray
-        False when the capture point already lies on the stance foot.
-    active_constraints : tuple of str, or object ndarray of tuples
-        Binding constraints: ``min_duration``, ``max_duration``, ``max_step_length``,
-        ``max_torque``.
-    reason : str or None, or object ndarray
-        Why no step is needed or why the step is infeasible.
-    inputs : dict
-        Resolved inputs.
-    extras : dict
-        Only when an extension is used (also readable as attributes): finite foot
-        ``landing_offset`` [m] (``x_land - xi(T)``, in ``[-cop_front, cop_back]``),
-        ``landing_in_region`` (``"front edge"``, ``"back edge"``, ``"interior"``),
-        ``capture_region_min``/``capture_region_max`` [m]; multi-step ``n_steps`` and
-        ``steps`` (list of ``{"step_duration", "step_position", "cost", "peak_torque"}``);
-        waist pull ``liftoff_state`` (``{"x0", "v0", "time", "pull_residual"}``).
-    """
-
-    step_duration: Any
-    step_position: Any
-    step_length: Any
-    cost: Any
-    peak_torque: Any
-    capture_point_at_touchdown: Any
-    feasible: Any
-    step_needed: Any
-    active_constraints: Any
-    reason: Any
-    inputs: dict[str, Any] = field(repr=False)
-    extras: dict[str, Any] = field(default_factory=dict, repr=False)
-
-    def __getattr__(self, name: str) -> Any:
-        extras = self.__dict__.get("extras") or {}
-        if name in extras:
-            return extras[name]
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """Broadcast shape of the inputs (``()`` for a scalar prediction)."""
-        return np.shape(self.step_duration)
-
-    def __len__(self) -> int:
-        if not self.shape:
-            raise TypeError("a scalar Prediction has no len()")
-        return self.shape[0]
-
-    def __getitem__(self, index) -> Prediction:
-        """Select cases of a batch prediction (numpy indexing)."""
-        if not self.shape:
-            raise TypeError("a scalar Prediction cannot be indexed")
-        pick = {}
-        for name in RESULT_FIELDS:
-            value = np.asarray(getattr(self, name), dtype=object if name in _OBJ else None)[index]
-            pick[name] = _unwrap(name, value)
-        inputs = {
-            k: (np.broadcast_to(v, self.shape)[index] if np.ndim(v) else v)
-            for k, v in self.inputs.items()
-        }
-        inputs = {
-            k: (_unwrap("", v) if isinstance(v, np.ndarray) and v.ndim == 0 else v)
-            for k, v in inputs.items()
-        }
-        extras = {
-            k: _unwrap(k, np.asarray(v, dtype=object if _is_obj(v) else None)[index])
-            for k, v in self.extras.items()
-        }
-        return Prediction(inputs=inputs, extras=extras, **pick)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary of a scalar prediction (NaN becomes ``None``)."""
-        if self.shape:
-            raise TypeError("to_dict() needs a scalar Prediction; use records() for a batch")
-        out: dict[str, Any] = {}
-        for name in RESULT_FIELDS:
-            value = getattr(self, name)
-            if isinstance(value, float) and not math.isfinite(value):
-                value = None
-            if name == "active_constraints":
-                value = list(value)
-            out[name] = value
-        for name, value in self.extras.items():
-            out[name] = _plain(value)
-        out["inputs"] = {
-            k: (float(v) if isinstance(v, np.floating) else v) for k, v in self.inputs.items()
-        }
-        return out
-
-    def records(self) -> list[dict[str, Any]]:
-        """List of :meth:`to_dict` objects, one per case (flattened batch)."""
-        if not self.shape:
-            return [self.to_dict()]
-        return [
-            self[np.unravel_index(i, self.shape)].to_dict() for i in range(int(np.prod(self.shape)))
-        ]
-
-
-#: The result fields of a prediction, in JSON order (``inputs`` follows them).
-RESULT_FIELDS = (
-    "step_duration",
-    "step_position",
-    "step_length",
-    "cost",
-    "peak_torque",
-    "capture_point_at_touchdown",
-    "feasible",
-    "step_needed",
-    "active_constraints",
-    "reason",
-)
-_OBJ = ("active_constraints", "reason")
-
-
-def _unwrap(name: str, value):
-    if isinstance(value, np.ndarray) and value.ndim == 0:
-        value = value[()]
-    if isinstance(value, np.bool_):
-        return bool(value)
-    if isinstance(value, np.floating):
-        return float(value)
-    return value
-
-
-def _is_obj(value) -> bool:
-    return isinstance(value, np.ndarray) and value.dtype == object
-
-
-def _plain(value):
-    """JSON-ready copy: numpy scalars to Python, non-finite floats to ``None``."""
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _numeric(name: str, value, *, positive: bool = False) -> np.ndarray:
