@@ -270,3 +270,14 @@ def test_int_inputs_are_accepted_like_predict():
     fast, full = call(v0=1, body_mass=70, gravity=10, min_duration=1, max_duration=2)
     assert fast is not None and isinstance(fast["inputs"]["v0"], float)
     assert_same(fast, reference(full), full)
+
+
+@pytest.mark.parametrize("k", [None, 20])
+def test_degenerate_interval_min_equals_max(k):
+    # min_duration == max_duration, also exactly on a grid point (Theta = 20 GRID_STEP)
+    w = math.sqrt(BODY["gravity"] / BODY["pelvis_height"])
+    t = 0.5 if k is None else k * lipsl.step.GRID_STEP / w
+    fast, full = call(v0=0.4, swing_v0=0.3, min_duration=t, max_duration=t)
+    assert fast["step_duration"] == pytest.approx(t, rel=1e-12)
+    assert fast["active_constraints"] == ("min_duration", "max_duration")
+    assert_same(fast, reference(full), full)

@@ -128,7 +128,7 @@ def _search(lo, hi, z, args, free):
         k0 += 1
     if k1 * h >= hi:
         k1 -= 1
-    m = k1 - k0 + 1
+    m = max(k1 - k0 + 1, 0)
     zx, zn, zs, zg = z
     scale = zx * zx + zn * zn + zs * zs + zg * zg
     if not scale < _BIG_STATE:
