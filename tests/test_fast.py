@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import lipsl
 from lipsl import _fast
@@ -67,6 +69,10 @@ def assert_same(fast, ref, full):
     )
     cost_abs = 1e-12 * mz**2 * w**3 * zz  # zero-cost (free touchdown) steps are rounding noise
     torque_abs = 1e-9 * mz * w * w * math.sqrt(zz)
+    if ref.cost <= cost_abs:
+        # a zero-cost step: the torque is noise too, of the order of the square root of the
+        # cost floor (the two paths take their multipliers from slightly different points)
+        torque_abs = 1e-6 * mz * w * w * math.sqrt(zz)
     assert fast["step_duration"] == pytest.approx(ref.step_duration, rel=1e-6)
     assert fast["step_position"] == pytest.approx(ref.step_position, rel=1e-6)
     assert fast["step_length"] == pytest.approx(ref.step_length, rel=1e-6, abs=1e-12)
@@ -281,3 +287,46 @@ def test_degenerate_interval_min_equals_max(k):
     assert fast["step_duration"] == pytest.approx(t, rel=1e-12)
     assert fast["active_constraints"] == ("min_duration", "max_duration")
     assert_same(fast, reference(full), full)
+
+
+@settings(max_examples=300, deadline=None, database=None)
+@given(
+    z0=st.floats(0.05, 3.0),
+    v0=st.floats(-5.0, 5.0),
+    x0=st.floats(-0.3, 0.3),
+    s0=st.floats(-0.5, 0.5),
+    sv0=st.floats(-5.0, 5.0),
+    t_min=st.floats(0.01, 0.5),
+    span=st.floats(0.0, 3.0),
+    l_max=st.one_of(st.none(), st.floats(0.05, 3.0)),
+    touchdown=st.sampled_from(["zero", "free"]),
+)
+def test_fast_path_gives_the_engine_answer_over_a_wide_range(
+    z0, v0, x0, s0, sv0, t_min, span, l_max, touchdown
+):
+    kw = {
+        "v0": v0,
+        "x0": x0,
+        "swing_x0": s0,
+        "swing_v0": sv0,
+        "pelvis_height": z0,
+        "min_duration": t_min,
+        "max_duration": t_min + span,
+        "max_step_length": l_max,
+        "touchdown_velocity": touchdown,
+    }
+    fast, full = call(**kw)
+    ref = reference(full)
+    if fast is None:
+        assert not (ref.feasible and ref.step_needed)
+        return
+    w = math.sqrt(full["gravity"] / z0)
+    mz = full["foot_mass"] * z0
+    zz = x0**2 + (v0 / w) ** 2 + s0**2 + (sv0 / w) ** 2
+    floor = 1e-12 * mz**2 * w**3 * zz  # zero-cost steps are rounding noise
+    assert fast["cost"] == pytest.approx(ref.cost, rel=1e-9, abs=floor)
+    if fast["step_duration"] != pytest.approx(ref.step_duration, rel=1e-6):
+        # only two minima whose costs tie may be told apart differently
+        assert ref.cost <= floor or math.isclose(fast["cost"], ref.cost, rel_tol=1e-10)
+    else:
+        assert_same(fast, ref, full)

@@ -71,14 +71,10 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
 
 
 def _newton(theta, lo, hi, args):
-    """Scalar twin of :func:`lipsl._duration_search._newton`; returns ``(theta, jhat, lam1, lam2)``.
-
-    At a converged step the multipliers are advanced to the new point to first order
-    (error of order the square of the step, ~1e-10 at the stopping tolerance).
-    """
+    """Scalar twin of :func:`lipsl._duration_search._newton`; returns ``(theta, jhat)``."""
     tol = _search_engine._STEP_TOL["optimal"]
     for _ in range(_search_engine._MAX_ITERATIONS):
-        j, g, c, l1, l2, l1p, l2p = _cost(theta, *args)
+        j, g, c = _cost(theta, *args)
         if j != j:
             j = _INF
         if g < 0:
@@ -89,11 +85,12 @@ def _newton(theta, lo, hi, args):
         new = theta + step
         ok = c > 0 and lo <= new <= hi
         if ok and abs(step) <= tol:
-            return new, max(j + 0.5 * g * step, 0.0), l1 + l1p * step, l2 + l2p * step
+            return new, max(j + 0.5 * g * step, 0.0)
         if hi - lo <= tol or not math.isfinite(j):
-            return theta, j, l1, l2
+            return theta, j
         theta = new if ok else 0.5 * (lo + hi)
-    return (theta, *_value(theta, *args))
+    j = _value(theta, *args)[0]
+    return theta, (_INF if j != j else j)
 
 
 def _parabola(tl, tc, tr, jl, jc, jr):
@@ -173,13 +170,16 @@ def _search(lo, hi, z, args, free):
             found = _refine(pos, val, args)
     else:
         found = _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale)
-    theta, jbest, lam1, lam2 = found
-    for t_end, j_end, a1, a2 in ((lo, j_lo, l1_lo, l2_lo), (hi, j_hi, l1_hi, l2_hi)):
+    theta, jbest = found
+    lam = None
+    for t_end, j_end, lam_end in ((lo, j_lo, (l1_lo, l2_lo)), (hi, j_hi, (l1_hi, l2_hi))):
         if _better(t_end, j_end, theta, jbest, scale):
-            theta, jbest, lam1, lam2 = t_end, j_end, a1, a2
+            theta, jbest, lam = t_end, j_end, lam_end
     if not jbest < _INF:
         return None
-    return theta, jbest, lam1, lam2
+    if lam is None:  # the multipliers at the optimum itself, as the engine's peak torque
+        lam = _value(theta, *args)[1:]
+    return theta, jbest, lam[0], lam[1]
 
 
 def _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid):

@@ -2,7 +2,7 @@ r"""Scalar closed forms of the capture-step cost for the fast path (plain ``math
 
 Scalar twins of :func:`lipsl.capture_cost.optimal_capture_cost` (same formulas, same
 cancellation-free Gramian for ``Theta < 0.5``): :func:`value` gives ``Jhat`` and the
-multipliers ``lambda``; :func:`with_derivatives` adds ``Jhat'``, ``Jhat''`` and ``lambda'``.
+multipliers ``lambda``; :func:`with_derivatives` gives ``Jhat``, ``Jhat'`` and ``Jhat''``.
 Their arguments are ``a = 3/4 xi0``, ``bn = N/2`` and ``h0, h1`` [m] of the fast path
 (:mod:`lipsl._fast`), and ``free`` for the free-touchdown condition.
 """
@@ -54,7 +54,7 @@ def value(theta, a, bn, h0, h1, free):
 
 
 def with_derivatives(theta, a, bn, h0, h1, free):
-    """``Jhat``, ``Jhat'``, ``Jhat''``, ``lambda`` and ``lambda'`` at ``theta``.
+    """``(Jhat, Jhat', Jhat'')`` at ``theta`` (derivatives in ``Theta``).
 
     Twin of :func:`lipsl.step.optimal_capture_cost` (same formulas, scalar ``math``).
     """
@@ -81,10 +81,6 @@ def with_derivatives(theta, a, bn, h0, h1, free):
             lam1 * d1,
             2.0 * d1p * lam1 - beta * beta,
             2.0 * ((aa - b + p) * lam1 + d1p * lam1p - beta * (c * lam1 + s * lam1p)),
-            lam1,
-            0.0,
-            lam1p,
-            0.0,
         )
     a3 = aa / 3.0
     d2 = b + q - a3
@@ -104,8 +100,4 @@ def with_derivatives(theta, a, bn, h0, h1, free):
         2.0 * (d1p * lam1 + d2p * lam2) - beta * beta,
         2.0
         * ((aa - b + p) * lam1 + (b - q - a3) * lam2 + d1p * lam1p + d2p * lam2p - beta * betap),
-        lam1,
-        lam2,
-        lam1p,
-        lam2p,
     )
