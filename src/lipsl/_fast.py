@@ -45,6 +45,12 @@ _GRIDS: dict[bool, tuple[np.ndarray, int]] = {}
 _NO_STEP = 1e-12  # lipsl.predict.NO_STEP_TOLERANCE
 _REL = 1e-9  # bound tolerance of the active-constraint test
 _INF = math.inf
+# the engine's constants, read once
+_H = _search_engine.GRID_STEP
+_NEWTON_TOL = _search_engine._STEP_TOL["optimal"]
+_NEWTON_ITERATIONS = _search_engine._MAX_ITERATIONS
+_TIE_RTOL = _search_engine.TIE_RTOL
+_TIE_ATOL = _search_engine.TIE_ATOL
 _dot = np.dot
 _array = np.array
 _count = np.count_nonzero
@@ -72,8 +78,8 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
 
 def _newton(theta, lo, hi, args):
     """Scalar twin of :func:`lipsl._duration_search._newton`; returns ``(theta, jhat)``."""
-    tol = _search_engine._STEP_TOL["optimal"]
-    for _ in range(_search_engine._MAX_ITERATIONS):
+    tol = _NEWTON_TOL
+    for _ in range(_NEWTON_ITERATIONS):
         j, g, c = _cost(theta, *args)
         if j != j:
             j = _INF
@@ -118,7 +124,7 @@ def _search(lo, hi, z, args, free):
     ``(theta, jhat, lam1, lam2)``, or ``None`` when the engine must decide (non-finite
     values, a grid beyond the safely finite table, an enormous state).
     """
-    h = _search_engine.GRID_STEP
+    h = _H
     k0 = math.ceil(lo / h)
     k1 = math.floor(hi / h)
     if k0 * h <= lo:
@@ -135,7 +141,8 @@ def _search(lo, hi, z, args, free):
     if not (j_lo < _INF and j_hi < _INF):
         return None
     if m > 0:
-        tab = _grid_table(free, k1)
+        entry = _GRIDS.get(free)
+        tab = entry[0] if entry is not None and k1 < entry[1] else _grid_table(free, k1)
         if tab is None:
             return None
         feats = (zx * zx, zn * zn, zs * zs, zg * zg, zx * zn, zx * zs, zx * zg, zn * zs, zn * zg)
@@ -157,7 +164,7 @@ def _search(lo, hi, z, args, free):
     else:
         count = int(j_hi > j_lo)
         first = 0 if count else 1
-    scale *= _search_engine.TIE_ATOL
+    scale *= _TIE_ATOL
     if count == m + 1 - first or count == 0:
         # S falls then rises: one discrete minimum, at S index `first` (m + 1: the end)
         k = m + 1 if count == 0 else first
@@ -172,9 +179,13 @@ def _search(lo, hi, z, args, free):
         found = _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale)
     theta, jbest = found
     lam = None
-    for t_end, j_end, lam_end in ((lo, j_lo, (l1_lo, l2_lo)), (hi, j_hi, (l1_hi, l2_hi))):
-        if _better(t_end, j_end, theta, jbest, scale):
-            theta, jbest, lam = t_end, j_end, lam_end
+    # the ends are candidates too (_better, inline)
+    tol = _TIE_RTOL * (j_lo if j_lo > jbest else jbest) + scale
+    if j_lo < jbest - tol or (j_lo <= jbest + tol and lo < theta):
+        theta, jbest, lam = lo, j_lo, (l1_lo, l2_lo)
+    tol = _TIE_RTOL * (j_hi if j_hi > jbest else jbest) + scale
+    if j_hi < jbest - tol or (j_hi <= jbest + tol and hi < theta):
+        theta, jbest, lam = hi, j_hi, (l1_hi, l2_hi)
     if not jbest < _INF:
         return None
     if lam is None:  # the multipliers at the optimum itself, as the engine's peak torque
@@ -184,7 +195,7 @@ def _search(lo, hi, z, args, free):
 
 def _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid):
     """Positions and values of ``S`` at ``k - 1, k, k + 1`` (``inf`` outside ``S``)."""
-    h = _search_engine.GRID_STEP
+    h = _H
     pos = []
     val = []
     for i in (k - 1, k, k + 1):
@@ -227,7 +238,7 @@ def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
 
 def _better(t, j, t_ref, j_ref, scale):
     """Scalar twin of :func:`lipsl._duration_search._better`: lower cost, or a tie and shorter."""
-    tol = _search_engine.TIE_RTOL * max(j, j_ref) + scale
+    tol = _TIE_RTOL * max(j, j_ref) + scale
     return j < j_ref - tol or (j <= j_ref + tol and t < t_ref)
 
 
