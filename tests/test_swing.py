@@ -143,3 +143,19 @@ def test_cost_scales_with_foot_mass_squared():
 def test_solve_swing_rejects_bad_input(kwargs, word):
     with pytest.raises(ValueError, match=word):
         lipsl.solve_swing(BODY, STATES[0], **kwargs)
+
+
+@pytest.mark.parametrize("family", ["cubic", "quintic"])
+@pytest.mark.parametrize("touchdown", TOUCHDOWN)
+def test_polynomial_peak_torque_is_the_maximum_of_the_torque_history(family, touchdown):
+    # the sampled-and-refined peak lies between the maximum of a 50,001-point sampling of
+    # |tau(t)| and that maximum plus the sampling's own error (below 1e-8 relative here)
+    rng = np.random.default_rng(21 if touchdown == "zero" else 22)
+    for _ in range(30):
+        state = lipsl.LiftoffState(*rng.uniform([-0.1, -1.0, -0.4, -1.5], [0.1, 1.0, 0.4, 1.5]))
+        duration = float(rng.uniform(0.05, 1.8))
+        sol = lipsl.solve_swing(
+            BODY, state, duration, trajectory=family, touchdown_velocity=touchdown
+        )
+        dense = np.abs(sol.torque(np.linspace(0.0, duration, 50001))).max()
+        assert dense * (1 - 1e-12) <= sol.peak_torque <= dense * (1 + 1e-8)
