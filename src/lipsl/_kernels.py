@@ -229,27 +229,40 @@ def optimal_multipliers(theta, d1, d2, free: bool):
 def exp_moments(a: np.ndarray, kmax: int) -> list[np.ndarray]:
     """Moments ``E_k(a) = int_0^1 s^k e^{a s} ds`` for ``k = 0..kmax``.
 
-    Series ``sum_n a^n / (n! (n + k + 1))`` for ``|a| < 2``; otherwise the recurrence
-    ``E_0 = expm1(a)/a``, ``E_k = (e^a - k E_{k-1}) / a``, whose error amplification is
-    at most ``kmax!/2^kmax`` there.
+    For ``|a| < 2``: the series ``E_kmax = sum_n a^n / (n! (n + kmax + 1))`` (30 terms, error
+    below ``2^30 / 30!``), then the downward recurrence ``E_{k-1} = (e^a - a E_k) / k``, which
+    damps errors by ``|a| / k`` per step (at most ``2^kmax / kmax!`` overall). Otherwise the
+    upward recurrence ``E_0 = expm1(a)/a``, ``E_k = (e^a - k E_{k-1}) / a``, whose error
+    amplification is at most ``kmax!/2^kmax`` there.
     """
     a = np.asarray(a, dtype=float)
     small = np.abs(a) < 2.0
-    asr = np.where(small, a, 0.0)
-    alg = np.where(small, 2.0, a)
-    ea = np.exp(alg)
-    out = []
-    prev = np.expm1(alg) / alg
-    for k in range(kmax + 1):
-        if k > 0:
+    any_small = bool(small.any())
+    out: list[np.ndarray] = []
+    if not small.all():
+        alg = np.where(small, 2.0, a)
+        ea = np.exp(alg)
+        prev = np.expm1(alg) / alg
+        out.append(prev)
+        for k in range(1, kmax + 1):
             prev = (ea - k * prev) / alg
-        term = np.ones_like(asr)
-        series = term / (k + 1)
-        for n in range(1, 31):
-            term = term * asr / n
-            series = series + term / (n + k + 1)
-        out.append(np.where(small, series, prev))
-    return out
+            out.append(prev)
+        if not any_small:
+            return out
+    asr = np.where(small, a, 0.0)
+    term = np.ones_like(asr)
+    series = term / (kmax + 1)
+    for n in range(1, 31):
+        term = term * asr / n
+        series = series + term / (n + kmax + 1)
+    e_small = np.exp(asr)
+    down = [series]
+    for k in range(kmax, 0, -1):
+        down.append((e_small - asr * down[-1]) / k)
+    down.reverse()
+    if not out:
+        return down
+    return [np.where(small, lo, hi) for lo, hi in zip(down, out, strict=True)]
 
 
 def polynomial_coefficients(theta, s0, sig0, x_land, sigT, family: str, free: bool):
