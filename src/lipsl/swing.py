@@ -50,6 +50,8 @@ FAMILIES = ("optimal", "cubic", "quintic")
 TOUCHDOWN = ("zero", "free")
 #: Newton iterations refining each sampled maximum of a polynomial family's control.
 _PEAK_NEWTON = 4
+#: Cases per block of that sampling (keeps the temporaries near 4 MB).
+_PEAK_CHUNK = 4096
 
 
 def swing_cost(theta, x0, nu0, s0, sig0, x_land, *, family="optimal", touchdown="zero"):
@@ -375,8 +377,15 @@ def peak_control(
         ends = np.maximum(np.abs(lam2), np.abs(lam1 * np.sin(th) + lam2 * np.cos(th)))
         return np.where(first <= th, r, ends)
     coeffs = K.polynomial_coefficients(th, s0, sig0, xl, 0.0, family, free)
-    q = K.polynomial_u_coefficients(th, coeffs)
-    return _polynomial_peak(th, q, x0, nu0, samples)
+    shape = th.shape
+    q = [np.broadcast_to(np.asarray(c, dtype=float), shape).reshape(-1) for c in
+         K.polynomial_u_coefficients(th, coeffs)]  # fmt: skip
+    th, x0, nu0 = (np.ascontiguousarray(v).reshape(-1) for v in (th, x0, nu0))
+    out = np.empty(th.size)
+    for i in range(0, th.size, _PEAK_CHUNK):  # bounded temporaries (cases x samples)
+        sl = slice(i, i + _PEAK_CHUNK)
+        out[sl] = _polynomial_peak(th[sl], [c[sl] for c in q], x0[sl], nu0[sl], samples)
+    return out.reshape(shape)
 
 
 def _polynomial_peak(th, q, x0, nu0, samples: int):
