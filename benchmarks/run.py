@@ -5,9 +5,11 @@ same random general lift-off states (pelvis and swing-foot position and velocity
 height, optimal family, zero touchdown velocity, point foot, no torque limit):
 
 * lipsl batch: ``lipsl.predict`` with array inputs, and the duration search alone
-  (``lipsl.step.minimize_duration``);
-* lipsl scalar loop: ``lipsl.predict`` called once per case, and the scalar fast path
-  ``lipsl._fast.predict_scalar`` (falling back to ``lipsl.predict`` when it declines);
+  (``lipsl.step.minimize_duration``); the same batch for the ``cubic`` and ``quintic``
+  families (smaller);
+* lipsl scalar loop: ``lipsl.predict`` called once per case, the scalar fast path
+  ``lipsl._fast.predict_scalar`` alone, the general engine on one case, and the latency
+  distribution of single calls;
 * ``scipy.optimize.minimize_scalar`` (bounded Brent) over the same closed-form cost, per
   case (a local search: its answer is compared with lipsl's global one);
 * a CasADi/IPOPT direct-collocation solve of the same optimal-control problem (free
@@ -172,15 +174,17 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small sizes (about 20 s)")
     ap.add_argument("--batch", type=int, default=1_000_000, help="cases in the batch run")
+    ap.add_argument("--families", type=int, default=200_000, help="cases, cubic/quintic batch")
     ap.add_argument("--scalar", type=int, default=20_000, help="cases in the scalar loops")
     ap.add_argument("--scipy", type=int, default=2_000, help="cases for minimize_scalar")
     ap.add_argument("--casadi", type=int, default=5, help="cases for CasADi/IPOPT")
     ap.add_argument("--nodes", type=int, default=60, help="collocation intervals")
-    ap.add_argument("--repeat", type=int, default=3, help="repeats (best time kept)")
+    ap.add_argument("--repeat", type=int, default=5, help="repeats (best time kept)")
     ap.add_argument("--memory", type=int, default=1_000_000, help="cases in the memory run")
     a = ap.parse_args(argv)
     if a.quick:
         a.batch, a.scalar, a.scipy, a.casadi, a.memory = 200_000, 2_000, 300, 2, 200_000
+        a.families = 20_000
     print(f"machine: {machine()}")
     print(f"command: {' '.join([os.path.basename(sys.executable), *sys.argv])}")
     rows = []
@@ -195,6 +199,11 @@ def main(argv=None) -> int:
         a.repeat,
     )
     rows.append(("step.minimize_duration batch", a.batch, t))
+    fam = cases(a.families, seed=2)
+    for family in ("cubic", "quintic"):
+        lipsl.predict(**cases(10), trajectory=family)  # tables
+        t = best_time(lambda f=family: lipsl.predict(**fam, trajectory=f), 1)
+        rows.append((f"lipsl.predict batch, {family} family", a.families, t))
     sc = cases(a.scalar, seed=1)
     kws = [scalar_kwargs(sc, i) for i in range(a.scalar)]
     args = [
