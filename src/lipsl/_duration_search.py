@@ -28,6 +28,11 @@ _STEP_TOL = {"optimal": 1e-5, "cubic": 1e-7, "quintic": 1e-7}
 _MAX_ITERATIONS = 40
 #: Finite-difference step in Theta for the polynomial families.
 _FD_STEP = 2e-5
+#: Largest dimensionless duration searched: ``e^Theta`` (the landing point grows so) leaves
+#: the float range near 709.
+THETA_MAX = 700.0
+#: Converged costs below this multiple of the absolute tie tolerance get one more Newton step.
+_POLISH = 1e6
 #: Discrete local minima refined per case (best first; most cases have one).
 _CANDIDATES = 3
 #: Relative cost difference below which two durations tie (the shorter one is kept).
@@ -109,14 +114,16 @@ def _newton(cost: _Cost, theta, lo, hi):
     The bracket shrinks with the sign of ``Jhat'``; a Newton step that leaves it, or meets
     non-positive curvature, is replaced by bisection. A row stops once its Newton step is
     below :data:`_STEP_TOL` of the family: Newton converges quadratically, so that last
-    step lands within ~1e-10 of the stationary point, and the cost there is the quadratic model
-    ``J - g^2 / (2 J'')`` (error of order the cube of the step). Returns the best point of
-    each row and its cost.
+    step lands within ~1e-10 of the stationary point. The cost there is evaluated once more,
+    exactly: the quadratic model ``J - g^2 / (2 J'')`` errs by the cube of the step, more
+    than the absolute tie tolerance :data:`TIE_ATOL` between zero-cost steps. Returns the
+    best point of each row and its cost.
     """
     tol = _STEP_TOL[cost.family]
     n = theta.size
     out_t = theta.copy()
     out_j = np.full(n, np.inf)
+    conv = np.zeros(n, dtype=bool)
     idx = None
     sub = cost
     for _ in range(_MAX_ITERATIONS):
@@ -132,11 +139,11 @@ def _newton(cost: _Cost, theta, lo, hi):
         # stopped rows: converged Newton step, empty bracket, or a non-finite cost
         done = converged | (hi - lo <= tol) | ~np.isfinite(j)
         t_done = np.where(converged, new, theta)
-        j_done = np.where(converged, np.maximum(j + 0.5 * g * step, 0.0), j)
         if idx is None:
-            out_t[done], out_j[done] = t_done[done], j_done[done]
+            out_t[done], out_j[done], conv[done] = t_done[done], j[done], converged[done]
         else:
-            out_t[idx[done]], out_j[idx[done]] = t_done[done], j_done[done]
+            rows = idx[done]
+            out_t[rows], out_j[rows], conv[rows] = t_done[done], j[done], converged[done]
         if done.all():
             break
         keep = ~done
@@ -147,6 +154,23 @@ def _newton(cost: _Cost, theta, lo, hi):
     else:
         out_t[idx] = theta
         out_j[idx] = _clean(cost.take(idx).value(theta))
+    if conv.all():
+        out_j = _clean(cost.value(out_t))
+    elif conv.any():
+        out_j[conv] = _clean(cost.take(conv).value(out_t[conv]))
+    # (nearly) zero-cost steps: one more Newton step brings J from ~J'' 1e-20 to rounding,
+    # far below the tie tolerance, so that every zero-cost step ties with the others
+    small = conv & (out_j <= _POLISH * cost.scale)
+    if small.any():
+        sub = cost if small.all() else cost.take(small)
+        t = out_t[small]
+        j0, g, c = sub.with_derivatives(t)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            step = -g / c
+        j1 = _clean(sub.value(t + step))
+        better = (c > 0) & (np.abs(step) <= tol) & (j1 < j0)
+        out_t[small] = np.where(better, t + step, t)
+        out_j[small] = np.where(better, j1, out_j[small])
     return out_t, out_j
 
 
@@ -173,8 +197,9 @@ def _better(t, j, t_ref, j_ref, scale):
     ``|z|^2``): e.g. the free-touchdown cost vanishes at every duration where the free swing
     passes through the capture point, and those zeros are rounding noise.
     """
-    tol = TIE_RTOL * np.maximum(j, j_ref) + scale
-    return (j < j_ref - tol) | ((j <= j_ref + tol) & (t < t_ref))
+    with np.errstate(invalid="ignore"):  # inf - inf where both costs overflowed: no win
+        tol = TIE_RTOL * np.maximum(j, j_ref) + scale
+        return (j < j_ref - tol) | ((j <= j_ref + tol) & (t < t_ref))
 
 
 def _features(x0, nu0, s0, sig0) -> np.ndarray:
@@ -190,8 +215,9 @@ def _grid_values(feats, family, touchdown, k0, m) -> np.ndarray:
     tab = _table(family, touchdown, k0 + m - 1)[k0 : k0 + m]
     tab_t = np.ascontiguousarray(tab.T)
     out = np.empty((feats.shape[0], m))
-    for i in range(0, feats.shape[0], _MATMUL_ROWS):  # small products run faster in BLAS
-        np.matmul(feats[i : i + _MATMUL_ROWS], tab_t, out=out[i : i + _MATMUL_ROWS])
+    with np.errstate(invalid="ignore", over="ignore"):  # overflowed rows: inf/nan, below
+        for i in range(0, feats.shape[0], _MATMUL_ROWS):  # small products run faster in BLAS
+            np.matmul(feats[i : i + _MATMUL_ROWS], tab_t, out=out[i : i + _MATMUL_ROWS])
     if not np.isfinite(tab[1:] if k0 == 0 else tab).all():
         out[np.isnan(out)] = np.inf
     return out

@@ -37,6 +37,7 @@ __all__ = ["predict_scalar"]
 
 #: Largest grid index handled here (``Theta <= 200``); longer grids go to the engine.
 _MAX_ROW = 4000
+_THETA_MAX = _MAX_ROW * _search_engine.GRID_STEP
 #: Table entries and ``|z|^2`` below these bounds keep ``F . Q`` finite.
 _BIG = 1e150
 _BIG_STATE = 1e150
@@ -51,6 +52,7 @@ _NEWTON_TOL = _search_engine._STEP_TOL["optimal"]
 _NEWTON_ITERATIONS = _search_engine._MAX_ITERATIONS
 _TIE_RTOL = _search_engine.TIE_RTOL
 _TIE_ATOL = _search_engine.TIE_ATOL
+_POLISH = _search_engine._POLISH
 _dot = np.dot
 _array = np.array
 _count = np.count_nonzero
@@ -76,8 +78,13 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
     return entry[0]
 
 
-def _newton(theta, lo, hi, args):
-    """Scalar twin of :func:`lipsl._duration_search._newton`; returns ``(theta, jhat)``."""
+def _newton(theta, lo, hi, args, scale):
+    """Scalar twin of :func:`lipsl._duration_search._newton` (``scale``: tie tolerance).
+
+    Returns ``(theta, jhat, lam)``: at a converged step the cost and the multipliers ``lam``
+    are evaluated at the new point, exactly, as the engine does (with its extra step for a
+    nearly zero cost); otherwise ``lam`` is ``None``.
+    """
     tol = _NEWTON_TOL
     for _ in range(_NEWTON_ITERATIONS):
         j, g, c = _cost(theta, *args)
@@ -91,12 +98,21 @@ def _newton(theta, lo, hi, args):
         new = theta + step
         ok = c > 0 and lo <= new <= hi
         if ok and abs(step) <= tol:
-            return new, max(j + 0.5 * g * step, 0.0)
+            j, lam1, lam2 = _value(new, *args)
+            j = _INF if j != j else j
+            if j <= _POLISH * scale:
+                j0, g, c = _cost(new, *args)
+                step = -g / c if c != 0.0 else _INF
+                if c > 0 and abs(step) <= tol:
+                    j1, l1, l2 = _value(new + step, *args)
+                    if j1 < j0:
+                        return new + step, j1, (l1, l2)
+            return new, j, (lam1, lam2)
         if hi - lo <= tol or not math.isfinite(j):
-            return theta, j
+            return theta, j, None
         theta = new if ok else 0.5 * (lo + hi)
     j = _value(theta, *args)[0]
-    return theta, (_INF if j != j else j)
+    return theta, (_INF if j != j else j), None
 
 
 def _parabola(tl, tc, tr, jl, jc, jr):
@@ -124,6 +140,8 @@ def _search(lo, hi, z, args, free):
     ``(theta, jhat, lam1, lam2)``, or ``None`` when the engine must decide (non-finite
     values, a grid beyond the safely finite table, an enormous state).
     """
+    if not hi <= _THETA_MAX:  # also inf and nan
+        return None
     h = _H
     k0 = math.ceil(lo / h)
     k1 = math.floor(hi / h)
@@ -171,14 +189,13 @@ def _search(lo, hi, z, args, free):
         if 2 <= k < m:  # the usual case: the minimum and its neighbours are grid points
             tl, tc, tr = (k0 + k - 2) * h, (k0 + k - 1) * h, (k0 + k) * h
             vl, vc, vr = grid.item(k - 2), grid.item(k - 1), grid.item(k)
-            found = _newton(_parabola(tl, tc, tr, vl, vc, vr), tl, tr, args)
+            found = _newton(_parabola(tl, tc, tr, vl, vc, vr), tl, tr, args, scale)
         else:
             pos, val = _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid if m > 0 else None)
-            found = _refine(pos, val, args)
+            found = _refine(pos, val, args, scale)
     else:
         found = _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale)
-    theta, jbest = found
-    lam = None
+    theta, jbest, lam = found
     # the ends are candidates too (_better, inline)
     tol = _TIE_RTOL * (j_lo if j_lo > jbest else jbest) + scale
     if j_lo < jbest - tol or (j_lo <= jbest + tol and lo < theta):
@@ -211,10 +228,10 @@ def _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid):
     return pos, val
 
 
-def _refine(pos, val, args):
+def _refine(pos, val, args, scale):
     """Newton from the parabola through three samples, inside their bracket."""
     start = _parabola(*pos, *val)
-    return _newton(start, pos[0], pos[2], args)
+    return _newton(start, pos[0], pos[2], args, scale)
 
 
 def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
@@ -230,7 +247,7 @@ def _candidates(grid, j_lo, j_hi, m, k0, lo, hi, args, scale):
     best = None
     for i in where[np.argsort(mid[where], kind="stable")][: _search_engine._CANDIDATES].tolist():
         pos, val = _s_pos_val(i, m, k0, lo, hi, j_lo, j_hi, grid)
-        found = _refine(pos, val, args)
+        found = _refine(pos, val, args, scale)
         if best is None or _better(found[0], found[1], best[0], best[1], scale):
             best = found
     return best
@@ -346,7 +363,10 @@ def predict_scalar(
         lmax = _number(max_step_length)
         if lmax is None or not lmax > 0:
             return None
-        t_len = math.log(lmax / abs(xi0)) / w
+        ratio = lmax / abs(xi0)
+        if not ratio > 0.0:  # underflow: even the shortest step is too long (the engine)
+            return None
+        t_len = math.log(ratio) / w
         t_hi = min(t_max, t_len)
         if t_hi < t_min:
             return None

@@ -176,13 +176,20 @@ def _kkt(hess, grad, a, rhs):
     mat[:, :nz, nz:] = np.swapaxes(a, 1, 2)
     mat[:, nz:, :nz] = a
     vec = np.concatenate([-grad, rhs], axis=1)
+    # durations so long that the cost overflows give non-finite systems: no solution there
+    finite = np.isfinite(mat).all(axis=(1, 2)) & np.isfinite(vec).all(axis=1)
+    sol = np.full((g, nz + k), np.nan)
+    if not finite.any():
+        return sol[:, :nz]
+    mat, vec = mat[finite], vec[finite]
     try:
-        sol = np.linalg.solve(mat, vec[..., None])[..., 0]
+        part = np.linalg.solve(mat, vec[..., None])[..., 0]
     except np.linalg.LinAlgError:
-        sol = np.einsum("gij,gj->gi", np.linalg.pinv(mat), vec)
-        resid = np.einsum("gij,gj->gi", mat, sol) - vec
+        part = np.einsum("gij,gj->gi", np.linalg.pinv(mat), vec)
+        resid = np.einsum("gij,gj->gi", mat, part) - vec
         bad = np.linalg.norm(resid, axis=1) > 1e-8 * (1 + np.linalg.norm(vec, axis=1))
-        sol[bad] = np.nan
+        part[bad] = np.nan
+    sol[finite] = part
     return sol[:, :nz]
 
 

@@ -141,7 +141,18 @@ def _solve_block(a, family: str, touchdown: str, *, max_threads):
             else:
                 duration[idx], cost[idx], peak_all[idx] = res
 
-    position = np.where(feasible & ~no_step, xi0 * np.exp(w * duration), np.nan)
+    with np.errstate(over="ignore", invalid="ignore"):
+        position = np.where(feasible & ~no_step, xi0 * np.exp(w * duration), np.nan)
+    # long steps of a fast-diverging body: the cost leaves the float range everywhere
+    overflow = feasible & ~no_step & ~(np.isfinite(cost) & np.isfinite(position))
+    for idx in _cases(overflow):
+        feasible[idx] = False
+        duration[idx] = cost[idx] = peak_all[idx] = position[idx] = np.nan
+        reason[idx] = (
+            "the swing cost leaves the float range at every duration in "
+            f"[{t_min[idx]:.6g}, {t_hi[idx]:.6g}] s (omega0 * min_duration = "
+            f"{w[idx] * t_min[idx]:.4g}); shorten min_duration"
+        )
     for idx in zip(*np.nonzero(len_infeasible.reshape(shape if shape else (1,))), strict=True):
         idx = idx if shape else ()
         reach = abs(xi0[idx]) * np.exp(w[idx] * t_min[idx])

@@ -54,8 +54,14 @@ def as_float_array(name: str, value: Any) -> np.ndarray:
     numpy.ndarray
         Float64 array (0-d for scalars).
     """
-    if type(value) is float or type(value) is int:
+    if type(value) is float:
         return np.asarray(value, dtype=float)
+    if type(value) is int:
+        try:
+            return np.asarray(float(value))
+        except OverflowError:
+            raise InputError(f"{name} must be a finite number (got an integer beyond the "
+                             "float range)") from None  # fmt: skip
     if isinstance(value, bool) or value is None or isinstance(value, str | bytes):
         raise InputError(f"{name} must be a number (got {value!r})")
     try:

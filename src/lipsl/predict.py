@@ -16,6 +16,7 @@ import numpy as np
 from ._fast import predict_scalar
 from ._validation import InputError, UnknownArgument, check_choice, check_finite, check_positive
 from .prediction import _OBJ, RESULT_FIELDS, Prediction, _is_obj, _unwrap
+from .step import THETA_MAX
 from .swing import FAMILIES, MIN_SWING_DURATION, TOUCHDOWN
 
 __all__ = ["DEFAULTS", "NO_STEP_TOLERANCE", "RESULT_FIELDS", "Prediction", "predict"]
@@ -216,6 +217,18 @@ def predict(
         raise InputError("min_duration must not exceed max_duration")
     if np.any(named["min_duration"] < MIN_SWING_DURATION):
         raise InputError(f"min_duration must be at least {MIN_SWING_DURATION:g} s")
+    with np.errstate(over="ignore"):
+        omega = np.sqrt(named["gravity"] / named["pelvis_height"])
+        if not np.all(np.isfinite(omega)):
+            raise InputError(
+                "pelvis_height is too small for this gravity: omega0 = sqrt(gravity / "
+                "pelvis_height) overflows"
+            )
+        if np.any(omega * named["min_duration"] > THETA_MAX):
+            raise InputError(
+                f"min_duration is too long: omega0 * min_duration must be at most {THETA_MAX:g} "
+                "(the capture point xi0 e^(omega0 T) leaves the float range)"
+            )
     ext = _extension_inputs(
         named,
         v0 is _V0_DEFAULT,
@@ -229,6 +242,9 @@ def predict(
     )
     named.update(ext)
     arrays = dict(zip(named, _broadcast(named), strict=True))
+    # durations beyond omega0 T = THETA_MAX have no finite cost: search up to there at most
+    cap = THETA_MAX / np.sqrt(arrays["gravity"] / arrays["pelvis_height"])
+    arrays["max_duration"] = np.minimum(arrays["max_duration"], cap)
     shape = arrays["v0"].shape
     from ._predict_core import solve_batch, solve_extended
 

@@ -42,11 +42,19 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ._duration_search import GRID_STEP, TIE_ATOL, TIE_RTOL, _minimize_chunk, _table
+from ._duration_search import (
+    GRID_STEP,
+    THETA_MAX,
+    TIE_ATOL,
+    TIE_RTOL,
+    _minimize_chunk,
+    _table,
+)
 from .capture_cost import capture_quadratic_form, optimal_capture_cost, optimal_capture_peak
 
 __all__ = [
     "GRID_STEP",
+    "THETA_MAX",
     "TIE_ATOL",
     "TIE_RTOL",
     "capture_quadratic_form",
@@ -96,7 +104,9 @@ def minimize_duration(
     Parameters
     ----------
     theta_lo, theta_hi : array_like
-        Bounds of the dimensionless duration ``omega0 T`` (``0 < lo <= hi``).
+        Bounds of the dimensionless duration ``omega0 T`` (``0 < lo <= hi``, ``lo <=``
+        :data:`THETA_MAX`; ``hi`` is capped at :data:`THETA_MAX`, beyond which ``e^Theta``
+        and the cost leave the float range).
     x0, nu0 : array_like
         Pelvis position [m] and ``v0/omega0`` [m] at lift-off.
     s0, sig0 : array_like
@@ -128,6 +138,9 @@ def minimize_duration(
         *(np.asarray(a, dtype=float) for a in (theta_lo, theta_hi, x0, nu0, s0, sig0))
     )
     shape = lo.shape
+    if not np.all(lo <= THETA_MAX):
+        raise ValueError(f"theta_lo must be at most THETA_MAX = {THETA_MAX:g} (and not nan)")
+    hi = np.minimum(hi, THETA_MAX)  # beyond it e^Theta overflows: no finite cost there
     flat = [np.ascontiguousarray(a).reshape(-1) for a in (lo, hi, x0, nu0, s0, sig0)]
     n = flat[0].size
     if with_peak and family != "optimal":
