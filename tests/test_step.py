@@ -130,3 +130,64 @@ def test_dimensional_scaling_of_duration():
     # omega_b = omega_a / 2 with v0 doubled keeps xi0 = v0/omega0 ... scaled by 4: T doubles
     assert b.step_duration == pytest.approx(2.0 * a.step_duration, rel=1e-6)
     assert b.step_position == pytest.approx(4.0 * a.step_position, rel=1e-6)
+
+
+def _dense_minimum(kw, n=40001):
+    """Exact closed-form cost on a dense grid of durations: (min cost, its duration)."""
+    w = np.sqrt(kw.get("gravity", 9.81) / kw.get("pelvis_height", 0.9275))
+    t = np.linspace(kw["min_duration"], kw["max_duration"], n)
+    z = (kw["x0"], kw["v0"] / w, kw["swing_x0"], kw["swing_v0"] / w)
+    mz = kw.get("foot_mass", 1.015) * kw.get("pelvis_height", 0.9275)
+    th = w * t
+    j = lipsl.swing.swing_cost(
+        th, *z, (z[0] + z[1]) * np.exp(th), touchdown=kw.get("touchdown_velocity", "zero")
+    )
+    i = int(np.argmin(j))
+    return float(j[i]) * mz * mz * w**3, float(t[i])
+
+
+@pytest.mark.parametrize("scalar", [True, False])
+def test_long_interval_with_the_capture_point_near_the_stance_foot(scalar):
+    # xi0 ~ 2e-12 m and omega0 T up to 32: the tabulated quadratic form sums terms of
+    # ~1e27 |z|^2 that cancel; those grid rows are re-evaluated with the closed form
+    kw = {
+        "v0": -9.976841212732461,
+        "x0": 1.831325783143141,
+        "swing_x0": 0.0,
+        "swing_v0": 14.252230385469502,
+        "pelvis_height": 0.11987766092791745,
+        "gravity": 3.5578952781228033,
+        "body_mass": 125.99022694886908,
+        "foot_mass": 54.294970134365094,
+        "touchdown_velocity": "free",
+        "min_duration": 0.010308275995266243,
+        "max_duration": 5.842168968891983,
+    }
+    p = lipsl.predict(**kw) if scalar else lipsl.predict(**{**kw, "v0": [kw["v0"]]})[0]
+    j_ref, _ = _dense_minimum(kw)
+    assert p.cost <= j_ref + 1e-12  # a (nearly) zero-cost step: the foot passes the target
+    assert p.cost < 1e-20
+    assert p.step_duration < 1.0  # not the spurious 5.7 s minimum of the rounded grid
+
+
+@pytest.mark.parametrize("scalar", [True, False])
+def test_zero_cost_steps_tie_and_the_shortest_wins(scalar):
+    # the free swing passes through the capture point at several durations (J = 0 there):
+    # those are ties, and the shortest duration is the answer
+    kw = {
+        "v0": -1.4682357594761644,
+        "x0": 0.20504689936445758,
+        "swing_x0": 0.20773623052644852,
+        "swing_v0": -8.335317243922042,
+        "touchdown_velocity": "free",
+        "min_duration": 0.0541726575288899,
+        "max_duration": 1.0582398996992493,
+    }
+    p = lipsl.predict(**kw) if scalar else lipsl.predict(**{**kw, "v0": [kw["v0"]]})[0]
+    t = np.linspace(kw["min_duration"], 0.5, 20001)
+    w = np.sqrt(9.81 / 0.9275)
+    z = (kw["x0"], kw["v0"] / w, kw["swing_x0"], kw["swing_v0"] / w)
+    j = lipsl.swing.swing_cost(w * t, *z, (z[0] + z[1]) * np.exp(w * t), touchdown="free")
+    first_root = t[int(np.argmin(j))]  # the shortest zero-cost duration (below 0.5 s)
+    assert p.cost < 1e-20
+    assert p.step_duration == pytest.approx(first_root, abs=1e-4)

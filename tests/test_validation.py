@@ -91,6 +91,44 @@ def test_predict_refuses_min_above_max_duration():
 
 
 @pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"pelvis_height": 1e-320}, "pelvis_height"),  # omega0 = sqrt(g / z0) overflows
+        ({"min_duration": 250.0, "max_duration": 250.0}, "min_duration"),  # e^(omega0 T)
+        ({"min_duration": 1e308, "max_duration": 1e308}, "min_duration"),
+        ({"v0": 10**400}, "v0"),  # an int beyond the float range
+    ],
+)
+def test_predict_refuses_values_outside_the_float_range(kwargs, name):
+    with pytest.raises(ValueError) as err:
+        lipsl.predict(**{"v0": 0.4, **kwargs})
+    assert name in _one_line(err.value)
+
+
+def test_long_durations_are_capped_where_the_cost_overflows():
+    # beyond omega0 T = 700 nothing is representable; a huge max_duration changes nothing
+    ref = lipsl.predict(0.4)
+    for kw in ({"max_duration": 1e308}, {"max_duration": 1e308, "cop_front": 0.1}):
+        p = lipsl.predict(0.4, **kw)
+        q = lipsl.predict(0.4, **{**kw, "max_duration": 1.2})
+        assert p.step_duration == pytest.approx(q.step_duration, rel=1e-9)
+        assert p.inputs["max_duration"] == 1e308
+    assert lipsl.predict(0.4, max_duration=1e308).step_duration == ref.step_duration
+    # a two-step plan over a long duration range (non-finite systems are skipped)
+    a = lipsl.predict(1.0, max_steps=2, max_step_length=0.4)
+    b = lipsl.predict(1.0, max_steps=2, max_step_length=0.4, max_duration=60.0)
+    assert b.feasible and b.cost == pytest.approx(a.cost, rel=1e-6)
+
+
+def test_an_answer_beyond_the_float_range_is_infeasible_with_a_reason():
+    # omega0 * 150 s ~ 488: the landing point fits a float, the cost (~ e^(2 Theta)) does not
+    p = lipsl.predict([0.4, 0.5], min_duration=150.0, max_duration=150.0)
+    assert not p.feasible.any()
+    assert np.isnan(p.cost).all() and np.isnan(p.step_position).all()
+    assert all("float range" in r and "min_duration" in r for r in p.reason)
+
+
+@pytest.mark.parametrize(
     "name, value",
     [
         ("trajectory", "spline"),

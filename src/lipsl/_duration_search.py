@@ -31,6 +31,11 @@ _FD_STEP = 2e-5
 #: Largest dimensionless duration searched: ``e^Theta`` (the landing point grows so) leaves
 #: the float range near 709.
 THETA_MAX = 700.0
+#: Rounding error of ``F . Q`` per unit of ``|z|^2 sum_c |Q_c|`` (ten terms, with margin).
+_ROUNDING = 1e-15
+#: A grid row is re-evaluated exactly where that error bound exceeds this fraction of its
+#: smallest sample (so that the discrete minimum and the pattern of rises are reliable).
+_GRID_RTOL = 1e-6
 #: Converged costs below this multiple of the absolute tie tolerance get one more Newton step.
 _POLISH = 1e6
 #: Discrete local minima refined per case (best first; most cases have one).
@@ -42,6 +47,7 @@ TIE_ATOL = 1e-18
 #: Rows per matrix product (BLAS is markedly faster on these small blocks).
 _MATMUL_ROWS = 1024
 _TABLES: dict[tuple[str, str], np.ndarray] = {}
+_MAGNITUDES: dict[tuple[str, str], np.ndarray] = {}
 _LOCK = threading.Lock()
 
 
@@ -60,8 +66,17 @@ def _table(family: str, touchdown: str, k_max: int) -> np.ndarray:
             with np.errstate(all="ignore"):
                 tab = capture_quadratic_form(th, family=family, touchdown=touchdown)
             tab[0] = np.nan
+            with np.errstate(invalid="ignore"):
+                mag = np.abs(tab).sum(axis=1)
+            mag[0] = 0.0
+            _MAGNITUDES[key] = np.fmax.accumulate(np.where(np.isnan(mag), np.inf, mag))
             _TABLES[key] = tab
     return tab
+
+
+def _magnitude(family: str, touchdown: str, k: int) -> float:
+    """``max_{k' <= k} sum_c |Q_c(Theta_k')|``: bounds ``|F . Q|`` per unit ``|z|^2``."""
+    return float(_MAGNITUDES[(family, touchdown)][k])
 
 
 class _Cost:
@@ -223,6 +238,30 @@ def _grid_values(feats, family, touchdown, k0, m) -> np.ndarray:
     return out
 
 
+def _repair(g, cost: _Cost, k0: int, m: int):
+    """Rows of ``g`` that rounding may swamp: the closed form on the grid instead.
+
+    ``F . Q`` sums terms up to ``|z|^2 sum_c |Q_c|`` (entries grow like ``e^{2 Theta}``),
+    so its rounding error reaches ``_ROUNDING`` times that. Where the error bound exceeds
+    :data:`_GRID_RTOL` times the row's smallest sample (a long interval and a capture
+    point near the stance foot, or a nearly zero-cost step), the row is re-evaluated with
+    the exact closed form, whose error is relative to ``J`` itself.
+    """
+    if m == 0:
+        return g
+    zz = cost.scale / TIE_ATOL
+    noise = _ROUNDING * zz * _magnitude(cost.family, cost.touchdown, k0 + m - 1)
+    with np.errstate(invalid="ignore"):
+        bad = ~(noise <= _GRID_RTOL * np.fmin.reduce(g, axis=1))  # nan: row 0 (Theta = 0)
+    if bad.any():
+        rows = np.nonzero(bad)[0]
+        theta = (np.arange(k0, k0 + m) * GRID_STEP)[None, :]
+        sub = _Cost(*(v[rows, None] for v in cost.z), cost.family, cost.touchdown)
+        with np.errstate(all="ignore"):
+            g[rows] = _clean(sub.value(theta))
+    return g
+
+
 def _search(cost: _Cost, vals, pos):
     """Refine the best discrete local minima of the rows ``vals`` (samples at ``pos``).
 
@@ -269,7 +308,7 @@ def _general_chunk(cost: _Cost, lo, hi, j_lo, j_hi):
     m = int(np.floor(hi.max() / h)) + 2 - k0
     grid = np.arange(k0, k0 + m) * h
     rows = np.arange(n)
-    g = _grid_values(_features(*cost.z), cost.family, cost.touchdown, k0, m)
+    g = _repair(_grid_values(_features(*cost.z), cost.family, cost.touchdown, k0, m), cost, k0, m)
     # first and last grid column strictly inside each interval
     i0 = np.clip(np.floor(lo / h).astype(np.int64) - k0 + 1, 1, m - 1)
     i1 = np.clip(np.ceil(hi / h).astype(np.int64) - k0 - 1, i0 - 1, m - 2)
@@ -326,7 +365,9 @@ def _uniform_chunk(cost: _Cost, lo: float, hi: float, j_lo, j_hi):
     grid = np.arange(k0, k0 + m) * h
     rows = np.arange(n)
     if m:
-        g = _grid_values(_features(*cost.z), cost.family, cost.touchdown, k0, m)
+        g = _repair(
+            _grid_values(_features(*cost.z), cost.family, cost.touchdown, k0, m), cost, k0, m
+        )
         rises = np.empty((n, m + 1), dtype=bool)
         np.greater(g[:, 1:], g[:, :-1], out=rises[:, 1:-1])
         np.greater(g[:, 0], j_lo, out=rises[:, 0])

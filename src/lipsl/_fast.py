@@ -53,6 +53,8 @@ _NEWTON_ITERATIONS = _search_engine._MAX_ITERATIONS
 _TIE_RTOL = _search_engine.TIE_RTOL
 _TIE_ATOL = _search_engine.TIE_ATOL
 _POLISH = _search_engine._POLISH
+_ROUNDING = _search_engine._ROUNDING
+_GRID_RTOL = _search_engine._GRID_RTOL
 _dot = np.dot
 _array = np.array
 _count = np.count_nonzero
@@ -165,20 +167,16 @@ def _search(lo, hi, z, args, free):
             return None
         feats = (zx * zx, zn * zn, zs * zs, zg * zg, zx * zn, zx * zs, zx * zg, zn * zs, zn * zg)
         grid = _dot(tab[k0 : k1 + 1], _array((*feats, zs * zg)))
-        rises = grid[1:] > grid[:-1]
-        g_first = grid.item(0)
-        g_last = grid.item(m - 1)
-        # rises of S: S_1 > S_0, the interior ones, S_{m+1} > S_m
-        r_first = g_first > j_lo
-        r_last = j_hi > g_last
-        inner = _count(rises)
-        count = r_first + inner + r_last
-        if r_first:
-            first = 0
-        elif inner:
-            first = int(rises.argmax()) + 1
+        count, first = _pattern(grid, m, j_lo, j_hi)
+        # rounding of F . Q against the smallest sample, as the engine's _repair
+        if count == m + 1 - first or count == 0:
+            k = m + 1 if count == 0 else first
+            g_min = grid.item(0 if k == 0 else m - 1 if k == m + 1 else k - 1)
         else:
-            first = m if r_last else m + 1
+            g_min = float(grid.min())
+        if not _ROUNDING * scale * _magnitude(free, k1) <= _GRID_RTOL * g_min:
+            grid = _exact_grid(k0, m, args)
+            count, first = _pattern(grid, m, j_lo, j_hi)
     else:
         count = int(j_hi > j_lo)
         first = 0 if count else 1
@@ -208,6 +206,35 @@ def _search(lo, hi, z, args, free):
     if lam is None:  # the multipliers at the optimum itself, as the engine's peak torque
         lam = _value(theta, *args)[1:]
     return theta, jbest, lam[0], lam[1]
+
+
+def _pattern(grid, m, j_lo, j_hi):
+    """Number of rises of ``S = [J(lo), grid.., J(hi)]`` and the index of the first."""
+    rises = grid[1:] > grid[:-1]
+    r_first = grid.item(0) > j_lo
+    r_last = j_hi > grid.item(m - 1)
+    inner = _count(rises)
+    if r_first:
+        first = 0
+    elif inner:
+        first = int(rises.argmax()) + 1
+    else:
+        first = m if r_last else m + 1
+    return r_first + inner + r_last, first
+
+
+def _magnitude(free, k):
+    """The engine's bound ``max sum_c |Q_c|`` of the table rows up to ``k``."""
+    return _search_engine._magnitude("optimal", "free" if free else "zero", k)
+
+
+def _exact_grid(k0, m, args):
+    """Closed-form ``Jhat`` on the grid points (the engine's :func:`_repair`)."""
+    out = []
+    for k in range(k0, k0 + m):
+        j = _value(k * _H, *args)[0]
+        out.append(_INF if j != j else j)
+    return _array(out)
 
 
 def _s_pos_val(k, m, k0, lo, hi, j_lo, j_hi, grid):

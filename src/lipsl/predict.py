@@ -249,7 +249,9 @@ def predict(
     from ._predict_core import solve_batch, solve_extended
 
     if ext or max_steps > 1:
-        out, extras = solve_extended(arrays, trajectory, touchdown_velocity, max_steps)
+        # long durations overflow to inf costs in the extensions' scans: never chosen
+        with np.errstate(over="ignore", invalid="ignore"):
+            out, extras = solve_extended(arrays, trajectory, touchdown_velocity, max_steps)
     else:
         out, extras = solve_batch(arrays, trajectory, touchdown_velocity), {}
     inputs = {k: (float(v) if np.ndim(v) == 0 else np.asarray(v)) for k, v in named.items()}
