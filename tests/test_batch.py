@@ -7,7 +7,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 import lipsl
-from lipsl import _duration_search, step
+from lipsl import _grid_table, step
 from lipsl.capture_cost import _PAIRS
 from lipsl.swing import swing_cost
 
@@ -202,7 +202,7 @@ def test_chunks_and_threads_do_not_change_the_result(monkeypatch):
     hi = lo + 3.0
     ref = step.minimize_duration(lo, hi, *z)
     monkeypatch.setattr(step, "_CHUNK", 257)
-    monkeypatch.setattr(_duration_search, "_MATMUL_ROWS", 100)
+    monkeypatch.setattr(_grid_table, "_MATMUL_ROWS", 100)
     for threads in ("1", "2"):
         monkeypatch.setenv("LIPSL_NUM_THREADS", threads)
         out = step.minimize_duration(lo, hi, *z)

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from . import _duration_search as _search_engine
+from . import _grid_table as _engine_grid
 from ._kernels import sinusoid_peak
 from ._scalar_cost import value as _value
 from ._scalar_cost import with_derivatives as _cost
@@ -61,7 +62,7 @@ _count = np.count_nonzero
 
 
 def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
-    """The engine's table of ``Q(k GRID_STEP)`` (``_duration_search._table``), rows ``<= k_max``.
+    """The engine's table of ``Q(k GRID_STEP)`` (``_grid_table._table``), rows ``<= k_max``.
 
     ``None`` beyond :data:`_MAX_ROW` or where the table is not safely finite (entries above
     :data:`_BIG`, where ``F . Q`` could overflow): the engine handles those.
@@ -70,7 +71,7 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
     if entry is None or entry[1] <= k_max:
         if k_max > _MAX_ROW or (entry is not None and entry[0].shape[0] > k_max):
             return None
-        tab = _search_engine._table("optimal", "free" if free else "zero", k_max)
+        tab = _engine_grid._table("optimal", "free" if free else "zero", k_max)
         ok = np.isfinite(tab[1:]).all(axis=1) & (np.abs(tab[1:]).max(axis=1) < _BIG)
         bad = np.flatnonzero(~ok)
         entry = (tab, int(bad[0]) + 1 if bad.size else tab.shape[0])
@@ -225,7 +226,7 @@ def _pattern(grid, m, j_lo, j_hi):
 
 def _magnitude(free, k):
     """The engine's bound ``max sum_c |Q_c|`` of the table rows up to ``k``."""
-    return _search_engine._magnitude("optimal", "free" if free else "zero", k)
+    return _engine_grid._magnitude("optimal", "free" if free else "zero", k)
 
 
 def _exact_grid(k0, m, args):

@@ -32,7 +32,8 @@ analytic first and second derivatives for the ``optimal`` family
 the polynomial families. The best candidate wins, the interval ends included; costs that tie
 (:data:`TIE_RTOL`, :data:`TIE_ATOL`) go to the shorter duration. Every operation is vectorised
 over the cases of a chunk, and chunks run in parallel threads (numpy releases the GIL).
-The chunk-level functions are in :mod:`lipsl._duration_search`.
+The chunk-level functions are in :mod:`lipsl._duration_search`, the table in
+:mod:`lipsl._grid_table`.
 """
 
 from __future__ import annotations
@@ -42,14 +43,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ._duration_search import (
-    GRID_STEP,
-    THETA_MAX,
-    TIE_ATOL,
-    TIE_RTOL,
-    _minimize_chunk,
-    _table,
-)
+from ._duration_search import THETA_MAX, TIE_ATOL, TIE_RTOL, _minimize_chunk
+from ._grid_table import GRID_STEP, _table
 from .capture_cost import capture_quadratic_form, optimal_capture_cost, optimal_capture_peak
 
 __all__ = [
