@@ -30,8 +30,9 @@ import numpy as np
 from . import _duration_search as _search_engine
 from . import _grid_table as _engine_grid
 from ._kernels import sinusoid_peak
+from ._scalar_cost import newton as _newton
+from ._scalar_cost import parabola as _parabola
 from ._scalar_cost import value as _value
-from ._scalar_cost import with_derivatives as _cost
 from .swing import MIN_SWING_DURATION
 
 __all__ = ["predict_scalar"]
@@ -49,11 +50,8 @@ _REL = 1e-9  # bound tolerance of the active-constraint test
 _INF = math.inf
 # the engine's constants, read once
 _H = _search_engine.GRID_STEP
-_NEWTON_TOL = _search_engine._STEP_TOL["optimal"]
-_NEWTON_ITERATIONS = _search_engine._MAX_ITERATIONS
 _TIE_RTOL = _search_engine.TIE_RTOL
 _TIE_ATOL = _search_engine.TIE_ATOL
-_POLISH = _search_engine._POLISH
 _ROUNDING = _search_engine._ROUNDING
 _GRID_RTOL = _search_engine._GRID_RTOL
 _dot = np.dot
@@ -79,57 +77,6 @@ def _grid_table(free: bool, k_max: int) -> np.ndarray | None:
         if entry[1] <= k_max:
             return None
     return entry[0]
-
-
-def _newton(theta, lo, hi, args, scale):
-    """Scalar twin of :func:`lipsl._duration_search._newton` (``scale``: tie tolerance).
-
-    Returns ``(theta, jhat, lam)``: at a converged step the cost and the multipliers ``lam``
-    are evaluated at the new point, exactly, as the engine does (with its extra step for a
-    nearly zero cost); otherwise ``lam`` is ``None``.
-    """
-    tol = _NEWTON_TOL
-    for _ in range(_NEWTON_ITERATIONS):
-        j, g, c = _cost(theta, *args)
-        if j != j:
-            j = _INF
-        if g < 0:
-            lo = theta
-        elif g > 0:
-            hi = theta
-        step = -g / c if c != 0.0 else (_INF if g <= 0 else -_INF)
-        new = theta + step
-        ok = c > 0 and lo <= new <= hi
-        if ok and abs(step) <= tol:
-            j, lam1, lam2 = _value(new, *args)
-            j = _INF if j != j else j
-            if j <= _POLISH * scale:
-                j0, g, c = _cost(new, *args)
-                step = -g / c if c != 0.0 else _INF
-                if c > 0 and abs(step) <= tol:
-                    j1, l1, l2 = _value(new + step, *args)
-                    if j1 < j0:
-                        return new + step, j1, (l1, l2)
-            return new, j, (lam1, lam2)
-        if hi - lo <= tol or not math.isfinite(j):
-            return theta, j, None
-        theta = new if ok else 0.5 * (lo + hi)
-    j = _value(theta, *args)[0]
-    return theta, (_INF if j != j else j), None
-
-
-def _parabola(tl, tc, tr, jl, jc, jr):
-    """Scalar twin of :func:`lipsl._duration_search._parabola` (start point only)."""
-    try:
-        s1 = (jc - jl) / (tc - tl)
-        s2 = (jr - jc) / (tr - tc)
-        curv = (s2 - s1) / (tr - tl)
-        vertex = 0.5 * (tl + tc) - s1 / (2.0 * curv)
-    except (ZeroDivisionError, OverflowError):
-        return tc
-    if not (curv > 0 and math.isfinite(vertex) and math.isfinite(jc - curv * (vertex - tc) ** 2)):
-        return tc
-    return min(max(vertex, tl), tr)
 
 
 def _search(lo, hi, z, args, free):

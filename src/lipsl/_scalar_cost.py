@@ -4,14 +4,24 @@ Scalar twins of :func:`lipsl.capture_cost.optimal_capture_cost` (same formulas, 
 cancellation-free Gramian for ``Theta < 0.5``): :func:`value` gives ``Jhat`` and the
 multipliers ``lambda``; :func:`with_derivatives` gives ``Jhat``, ``Jhat'`` and ``Jhat''``.
 Their arguments are ``a = 3/4 xi0``, ``bn = N/2`` and ``h0, h1`` [m] of the fast path
-(:mod:`lipsl._fast`), and ``free`` for the free-touchdown condition.
+(:mod:`lipsl._fast`), and ``free`` for the free-touchdown condition. :func:`parabola` and
+:func:`newton` are the scalar twins of the engine's refinement
+(:mod:`lipsl._duration_search`): the start point and the safeguarded Newton iteration.
 """
 
 from __future__ import annotations
 
 import math
 
-__all__ = ["value", "with_derivatives"]
+from . import _duration_search as _engine
+
+__all__ = ["newton", "parabola", "value", "with_derivatives"]
+
+_INF = math.inf
+# the engine's constants, read once
+_NEWTON_TOL = _engine._STEP_TOL["optimal"]
+_NEWTON_ITERATIONS = _engine._MAX_ITERATIONS
+_POLISH = _engine._POLISH
 
 
 def _x_minus_sin(x: float) -> float:
@@ -101,3 +111,54 @@ def with_derivatives(theta, a, bn, h0, h1, free):
         2.0
         * ((aa - b + p) * lam1 + (b - q - a3) * lam2 + d1p * lam1p + d2p * lam2p - beta * betap),
     )
+
+
+def newton(theta, lo, hi, args, scale):
+    """Scalar twin of :func:`lipsl._duration_search._newton` (``scale``: tie tolerance).
+
+    Returns ``(theta, jhat, lam)``: at a converged step the cost and the multipliers ``lam``
+    are evaluated at the new point, exactly, as the engine does (with its extra step for a
+    nearly zero cost); otherwise ``lam`` is ``None``.
+    """
+    tol = _NEWTON_TOL
+    for _ in range(_NEWTON_ITERATIONS):
+        j, g, c = with_derivatives(theta, *args)
+        if j != j:
+            j = _INF
+        if g < 0:
+            lo = theta
+        elif g > 0:
+            hi = theta
+        step = -g / c if c != 0.0 else (_INF if g <= 0 else -_INF)
+        new = theta + step
+        ok = c > 0 and lo <= new <= hi
+        if ok and abs(step) <= tol:
+            j, lam1, lam2 = value(new, *args)
+            j = _INF if j != j else j
+            if j <= _POLISH * scale:
+                j0, g, c = with_derivatives(new, *args)
+                step = -g / c if c != 0.0 else _INF
+                if c > 0 and abs(step) <= tol:
+                    j1, l1, l2 = value(new + step, *args)
+                    if j1 < j0:
+                        return new + step, j1, (l1, l2)
+            return new, j, (lam1, lam2)
+        if hi - lo <= tol or not math.isfinite(j):
+            return theta, j, None
+        theta = new if ok else 0.5 * (lo + hi)
+    j = value(theta, *args)[0]
+    return theta, (_INF if j != j else j), None
+
+
+def parabola(tl, tc, tr, jl, jc, jr):
+    """Scalar twin of :func:`lipsl._duration_search._parabola` (start point only)."""
+    try:
+        s1 = (jc - jl) / (tc - tl)
+        s2 = (jr - jc) / (tr - tc)
+        curv = (s2 - s1) / (tr - tl)
+        vertex = 0.5 * (tl + tc) - s1 / (2.0 * curv)
+    except (ZeroDivisionError, OverflowError):
+        return tc
+    if not (curv > 0 and math.isfinite(vertex) and math.isfinite(jc - curv * (vertex - tc) ** 2)):
+        return tc
+    return min(max(vertex, tl), tr)
