@@ -6,16 +6,19 @@ by the same algorithm, step for step, without the engine's per-call array set-up
 
 1. the capture-step cost on every point ``Theta_k = k`` :data:`lipsl.step.GRID_STEP` strictly
    inside ``[lo, hi]`` is one matrix-vector product of the engine's table of ``Q(Theta_k)``
-   with the ten quadratic monomials of ``z = (x0, nu0, s0, sig0)`` (``Jhat = z^T Q z``);
+   with the ten quadratic monomials of ``z = (x0, nu0, s0, sig0)`` (``Jhat = z^T Q z``), or
+   the closed form point by point where that product could round too coarsely (the
+   engine's ``_repair``);
 2. where the sequence ``[J(lo), J(Theta_k).., J(hi)]`` falls then rises, Newton starts from
    the parabola through its discrete minimum and the two neighbours; otherwise the best
    ``_CANDIDATES`` discrete local minima are refined and compared, with the engine's tie rule
    (lower cost, or a tie and the shorter duration), as in :mod:`lipsl._duration_search`;
 3. Newton is the safeguarded iteration of :mod:`lipsl.step` with the analytic derivatives of
-   :func:`lipsl.step.optimal_capture_cost` (scalar twins in :mod:`lipsl._scalar_cost`).
+   :func:`lipsl.step.optimal_capture_cost`, and the cost is evaluated exactly where it
+   converges (scalar twins in :mod:`lipsl._scalar_cost`).
 
 Whenever the case is not the plain one (other types, invalid values, no step needed, an
-infeasible step, non-finite costs, a grid longer than :data:`_MAX_ROW` points) it returns
+infeasible step, non-finite costs, ``Theta`` beyond ``_MAX_ROW`` grid points) it returns
 ``None`` and the caller falls back to the general engine, which also raises the usual
 errors.
 """
