@@ -19,17 +19,20 @@ with a symmetric ``4 x 4`` matrix ``Q`` that depends only on ``Theta = omega0 T`
 trajectory family and the touchdown condition. ``Q`` is tabulated lazily (first use, never at
 import) on the universal grid ``Theta_k = k`` :data:`GRID_STEP` by polarisation of
 :func:`lipsl.swing.swing_cost`, and a whole chunk of cases is evaluated on the grid by one
-matrix product of the ten quadratic monomials of ``z`` with the table.
+matrix product of the ten quadratic monomials of ``z`` with the table. The table grows like
+``e^{2 Theta}``: grid rows where that product could round to more than ``1e-6`` of the row's
+smallest sample are recomputed with the closed form.
 
 Global search. For general lift-off states ``J`` can have several local minima (the swing
 leg is a pendulum: its free oscillation makes ``J`` undulate with period ``~ pi``). Each case
 reads the sequence ``[J(lo), J(Theta_k) for the grid points inside, J(hi)]``. Where it falls
 then rises (most cases) its discrete minimum is found from the pattern of rises alone;
-otherwise up to :data:`_CANDIDATES` discrete local minima are refined. Refinement is a
+otherwise up to ``_CANDIDATES`` discrete local minima are refined. Refinement is a
 safeguarded Newton iteration on ``J' = 0`` inside the bracket of neighbouring samples, with
 analytic first and second derivatives for the ``optimal`` family
 (:func:`optimal_capture_cost`) and finite differences of :func:`lipsl.swing.swing_cost` for
-the polynomial families. The best candidate wins, the interval ends included; costs that tie
+the polynomial families; the cost is evaluated exactly where it converges. The best
+candidate wins, the interval ends included; costs that tie
 (:data:`TIE_RTOL`, :data:`TIE_ATOL`) go to the shorter duration. Every operation is vectorised
 over the cases of a chunk, and chunks run in parallel threads (numpy releases the GIL).
 The chunk-level functions are in :mod:`lipsl._duration_search`, the table in
