@@ -205,6 +205,12 @@ def _repair(g, cost: _Cost, k0: int, m: int):
     return g
 
 
+def _refine_rows(cost: _Cost, rows, n: int, pos, vals):
+    """Newton from the parabola through the three samples ``vals`` at ``pos`` of ``rows``."""
+    start, _, blo, bhi = _parabola(pos, vals, np.arange(rows.size), 1)
+    return _newton(cost if rows.size == n else cost.take(rows), start, blo, bhi)
+
+
 def _search(cost: _Cost, vals, pos):
     """Refine the best discrete local minima of the rows ``vals`` (samples at ``pos``).
 
@@ -276,9 +282,7 @@ def _general_chunk(cost: _Cost, lo, hi, j_lo, j_hi):
         pos = np.clip(grid[np.clip(kk, 0, m - 1)], lo[r, None], hi[r, None])
         vals = g[r[:, None], np.clip(kk, 0, m - 1)]
         vals[(kk < 0) | (kk > m - 1)] = np.inf
-        start, _, blo, bhi = _parabola(pos, vals, np.arange(r.size), 1)
-        sub = cost if r.size == n else cost.take(r)
-        theta[r], jbest[r] = _newton(sub, start, blo, bhi)
+        theta[r], jbest[r] = _refine_rows(cost, r, n, pos, vals)
     r = rows[~simple]
     if r.size:
         vals = np.full((r.size, m + 2), np.inf)
@@ -343,9 +347,7 @@ def _uniform_chunk(cost: _Cost, lo: float, hi: float, j_lo, j_hi):
         kk = np.stack([k - 1, k, k + 1], axis=1)
         pos = s_pos(kk)
         vals = np.stack([s_val(kk[:, c], r) for c in range(3)], axis=1)
-        start, _, blo, bhi = _parabola(pos, vals, np.arange(r.size), 1)
-        sub = cost if r.size == n else cost.take(r)
-        theta[r], jbest[r] = _newton(sub, start, blo, bhi)
+        theta[r], jbest[r] = _refine_rows(cost, r, n, pos, vals)
     r = rows[~simple]
     if r.size:
         vals = np.full((r.size, m + 4), np.inf)

@@ -42,7 +42,7 @@ __all__ = ["predict_scalar"]
 
 #: Largest grid index handled here (``Theta <= 200``); longer grids go to the engine.
 _MAX_ROW = 4000
-_THETA_MAX = _MAX_ROW * _search_engine.GRID_STEP
+_FAST_THETA_MAX = _MAX_ROW * _search_engine.GRID_STEP
 #: Table entries and ``|z|^2`` below these bounds keep ``F . Q`` finite.
 _BIG = 1e150
 _BIG_STATE = 1e150
@@ -93,7 +93,7 @@ def _search(lo, hi, z, args, free):
     ``(theta, jhat, lam1, lam2)``, or ``None`` when the engine must decide (non-finite
     values, a grid beyond the safely finite table, an enormous state).
     """
-    if not hi <= _THETA_MAX:  # also inf and nan
+    if not hi <= _FAST_THETA_MAX:  # also inf and nan
         return None
     h = _H
     k0 = math.ceil(lo / h)

@@ -399,6 +399,17 @@ def polynomial_cost(theta, x0, nu0, coeffs):
     return jhat
 
 
+def sinusoid_peak_array(lam1, lam2, theta_T, s=None, c=None):
+    """Vectorised :func:`sinusoid_peak`; ``s, c = sin, cos(theta_T)`` when already known."""
+    s = np.sin(theta_T) if s is None else s
+    c = np.cos(theta_T) if c is None else c
+    alpha = np.arctan2(lam2, lam1)
+    first = np.pi / 2 + np.ceil((alpha - np.pi / 2) / np.pi) * np.pi - alpha
+    first = np.where(first < 0, first + np.pi, first)
+    ends = np.maximum(np.abs(lam2), np.abs(lam1 * s + lam2 * c))
+    return np.where(first <= theta_T, np.hypot(lam1, lam2), ends)
+
+
 def sinusoid_peak(lam1, lam2, theta_T) -> float:
     """Max of ``|lam1 sin(psi) + lam2 cos(psi)|`` over ``psi in [0, theta_T]`` (scalar)."""
     r = math.hypot(lam1, lam2)

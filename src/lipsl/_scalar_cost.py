@@ -35,6 +35,13 @@ def _x_minus_sin(x: float) -> float:
     return x * x2 / 6.0 * acc
 
 
+def _gramian(theta: float, s: float, c: float) -> tuple[float, float]:
+    """``W11`` and ``det W`` of the oscillator Gramian, without cancellation at small Theta."""
+    if theta < 0.5:
+        return 0.25 * _x_minus_sin(2.0 * theta), 0.25 * _x_minus_sin(theta) * (theta + s)
+    return 0.5 * (theta - s * c), 0.25 * (theta - s) * (theta + s)
+
+
 def value(theta, a, bn, h0, h1, free):
     """Closed-form ``Jhat`` and ``lambda`` of :func:`lipsl.step.optimal_capture_cost`.
 
@@ -46,12 +53,7 @@ def value(theta, a, bn, h0, h1, free):
     aa = a * big_e
     b = bn / big_e
     d1 = aa - b - h0 * c - h1 * s
-    if theta < 0.5:
-        w11 = 0.25 * _x_minus_sin(2.0 * theta)
-        det = 0.25 * _x_minus_sin(theta) * (theta + s)
-    else:
-        w11 = 0.5 * (theta - s * c)
-        det = 0.25 * (theta - s) * (theta + s)
+    w11, det = _gramian(theta, s, c)
     if free:
         lam1 = d1 / w11
         return lam1 * d1, lam1, 0.0
@@ -77,12 +79,7 @@ def with_derivatives(theta, a, bn, h0, h1, free):
     q = h0 * s - h1 * c
     d1 = aa - b - p
     d1p = aa + b + q
-    if theta < 0.5:
-        w11 = 0.25 * _x_minus_sin(2.0 * theta)
-        det = 0.25 * _x_minus_sin(theta) * (theta + s)
-    else:
-        w11 = 0.5 * (theta - s * c)
-        det = 0.25 * (theta - s) * (theta + s)
+    w11, det = _gramian(theta, s, c)
     if free:
         lam1 = d1 / w11
         beta = s * lam1

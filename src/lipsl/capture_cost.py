@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._kernels import sinusoid_peak_array
 from .swing import swing_cost
 
 __all__ = ["capture_quadratic_form", "optimal_capture_cost", "optimal_capture_peak"]
@@ -188,8 +189,4 @@ def optimal_capture_peak(theta, xi0, big_n, h0, h1, *, free: bool):
             d2 = b + (h0 * s - h1 * c) - a * (1.0 / 3.0)
             lam1 = (w22 * d1 - w12 * d2) * inv_det
             lam2 = (w11 * d2 - w12 * d1) * inv_det
-        alpha = np.arctan2(lam2, lam1)
-        first = np.pi / 2 + np.ceil((alpha - np.pi / 2) / np.pi) * np.pi - alpha
-        first = np.where(first < 0, first + np.pi, first)
-        ends = np.maximum(np.abs(lam2), np.abs(lam1 * s + lam2 * c))
-        return np.where(first <= theta, np.hypot(lam1, lam2), ends)
+        return sinusoid_peak_array(lam1, lam2, theta, s, c)

@@ -243,8 +243,7 @@ def predict(
     named.update(ext)
     arrays = dict(zip(named, _broadcast(named), strict=True))
     # durations beyond omega0 T = THETA_MAX have no finite cost: search up to there at most
-    cap = THETA_MAX / np.sqrt(arrays["gravity"] / arrays["pelvis_height"])
-    arrays["max_duration"] = np.minimum(arrays["max_duration"], cap)
+    arrays["max_duration"] = np.minimum(arrays["max_duration"], THETA_MAX / omega)
     shape = arrays["v0"].shape
     from ._predict_core import solve_batch, solve_extended
 

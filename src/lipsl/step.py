@@ -77,11 +77,7 @@ def num_threads() -> int:
 
 
 def _threads(n_chunks: int, limit: int | None = None) -> int:
-    if limit is not None:
-        return max(1, min(limit, n_chunks))
-    env = os.environ.get("LIPSL_NUM_THREADS")
-    wanted = int(env) if env and env.isdigit() and int(env) > 0 else (os.cpu_count() or 1)
-    return max(1, min(wanted, n_chunks))
+    return max(1, min(num_threads() if limit is None else limit, n_chunks))
 
 
 def minimize_duration(

@@ -35,12 +35,7 @@ def peak_control(
     if family == "optimal":
         y, dy = K.unforced(th, x0, nu0, s0, sig0)
         lam1, lam2, _ = K.optimal_multipliers(th, xl - y, -dy, free)
-        r = np.hypot(lam1, lam2)
-        alpha = np.arctan2(lam2, lam1)
-        first = np.pi / 2 + np.ceil((alpha - np.pi / 2) / np.pi) * np.pi - alpha
-        first = np.where(first < 0, first + np.pi, first)
-        ends = np.maximum(np.abs(lam2), np.abs(lam1 * np.sin(th) + lam2 * np.cos(th)))
-        return np.where(first <= th, r, ends)
+        return K.sinusoid_peak_array(lam1, lam2, th)
     coeffs = K.polynomial_coefficients(th, s0, sig0, xl, 0.0, family, free)
     shape = th.shape
     q = [np.broadcast_to(np.asarray(c, dtype=float), shape).reshape(-1) for c in
