@@ -28,6 +28,7 @@ const HINTS = {
   max_duration: { min: 0.2, max: 2.0, step: 0.01 },
   max_step_length: { min: 0.1, max: 1.5, step: 0.01, initial: 0.6 },
   max_torque: { min: 1, max: 100, step: 0.5, initial: 20 },
+  max_leg_length: { min: 0.8, max: 1.6, step: 0.005, initial: 1.125 },
   cop_front: { min: 0, max: 0.25, step: 0.005, initial: 0.1 },
   cop_back: { min: 0, max: 0.15, step: 0.005, initial: 0.05 },
   max_steps: { min: 1, max: 4, step: 1 },
@@ -61,7 +62,7 @@ const GROUPS = [
 const FIELD_INFO = {
   step_duration: ["s", "optimal swing duration T*"],
   step_position: ["m", "landing point x*, from the stance foot"],
-  step_length: ["m", "landing point minus the swing foot's lift-off position"],
+  step_length: ["m", "distance from the stance foot to the landing foot (gait analysis)"],
   cost: ["N\u00b2 m\u00b2 s", "swing actuation J = \u222b\u03c4\u00b2dt (all steps)"],
   peak_torque: ["N m", "largest |\u03c4| during the swing"],
   capture_point_at_touchdown: ["m", "capture point \u03be(T*) at touchdown"],
@@ -69,6 +70,7 @@ const FIELD_INFO = {
   step_needed: ["", "false when the capture point is already on the stance foot"],
   active_constraints: ["", "constraints that bind at the optimum"],
   reason: ["", "why no step is needed, or why none is feasible"],
+  warnings: ["", "a step no person could take: beyond the leg's reach, too long, legs crossing"],
   landing_offset: ["m", "landing point minus the capture point"],
   capture_region_min: ["m", "rear edge of the capture region"],
   capture_region_max: ["m", "front edge of the capture region"],
@@ -420,6 +422,7 @@ function fmtValue(key, v) {
       + (s.step_position_y === undefined ? "" : `, ${signed(s.step_position_y, 4)}`)
       + ` m (J ${s.cost.toPrecision(4)})`).join("; ");
   }
+  if (Array.isArray(v) && key === "warnings") return v.length ? v.join("\n") : "none";
   if (Array.isArray(v)) return v.length ? v.join(", ") : "none";
   if (typeof v === "object") return Object.entries(v).map(([k, x]) => `${k} = ${fmtValue(k, x)}`).join(", ");
   return String(v);
@@ -433,7 +436,8 @@ function renderTable(p) {
     const tr = document.createElement("tr");
     const [unit, desc] = FIELD_INFO[key] || ["", ""];
     cell(tr, key, "key");
-    cell(tr, fmtValue(key, v) + (unit && v !== null ? " " + unit : ""), "num");
+    const words = typeof v === "string" || key === "warnings";  // long text wraps
+    cell(tr, fmtValue(key, v) + (unit && v !== null ? " " + unit : ""), words ? "num wrap" : "num");
     cell(tr, desc, "desc");
     tr.dataset.key = key;
     body.appendChild(tr);
