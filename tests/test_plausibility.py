@@ -184,3 +184,9 @@ def test_json_and_prediction_carry_warnings():
     assert isinstance(d["warnings"], list) and d["warnings"]
     assert list(d).index("warnings") == list(d).index("reason") + 1
     assert lipsl.predict(0.4).to_dict()["warnings"] == []
+
+
+def test_lines_have_no_semicolon():
+    # CSV cells join a case's lines with ";" (lipsl sweep --csv)
+    lines = lipsl.predict(3.0, x0=0.9, vy0=0.3).warnings + lipsl.predict(3.0).warnings
+    assert len(lines) >= 5 and not any(";" in line for line in lines)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
@@ -190,8 +190,14 @@ class Prediction:
         )
         if extras.get("steps") is not None:
             extras["steps"] = steps_terms(extras["steps"], inputs["swing_x0"], swing_y0)
-        fields["warnings"] = _Deferred(inputs, fields, extras)  # assessed when first read
-        return cls(inputs=inputs, extras=extras, **fields, **terms)
+        deferred = tuple.__new__(_Deferred, (inputs, fields, extras))  # assessed when first read
+        if _SOLVED.issubset(fields):  # every field given: the instance dictionary directly
+            terms.update(fields)
+            terms.update(_warnings=deferred, inputs=inputs, extras=extras)
+            obj = cls.__new__(cls)
+            object.__setattr__(obj, "__dict__", terms)
+            return obj
+        return cls(inputs=inputs, extras=extras, warnings=deferred, **fields, **terms)
 
     @property
     def warnings(self) -> Any:
@@ -206,7 +212,7 @@ class Prediction:
         """The warnings as stored, assessed first if they were deferred."""
         w = self.__dict__["_warnings"]
         if isinstance(w, _Deferred):
-            w = assess(w.inputs, w.fields, w.extras)
+            w = assess(*w)
             self.__dict__["_warnings"] = w
         return w
 
@@ -287,12 +293,13 @@ class Prediction:
         ]
 
 
-class _Deferred(NamedTuple):
-    """What :func:`lipsl.recovery.plausibility.assess` reads, kept until the warnings are read."""
+class _Deferred(tuple):
+    """What :func:`lipsl.recovery.plausibility.assess` reads, kept until the warnings are read.
 
-    inputs: dict
-    fields: dict
-    extras: dict
+    ``(inputs, fields, extras)``: a bare tuple subclass, cheap to make.
+    """
+
+    __slots__ = ()
 
 
 #: The result fields of a prediction, in JSON order (``inputs`` follows them).
@@ -314,6 +321,10 @@ _OBJ = ("active_constraints", "reason", "warnings")
 #: The per-plane result fields (in the JSON when lateral inputs or offsets are given).
 PLANE_FIELDS = ("step_position_y", "step_width", "swing_displacement_y",
                 "capture_point_at_touchdown_y", "cost_x", "cost_y")  # fmt: skip
+#: The fields a solver gives (:meth:`Prediction.from_fields` adds the others).
+_SOLVED = frozenset(RESULT_FIELDS + PLANE_FIELDS) - {
+    "step_length", "swing_displacement", "warnings", "step_width", "swing_displacement_y"
+}  # fmt: skip
 
 
 def _unwrap(name: str, value):

@@ -130,6 +130,8 @@ def _flat(name: str, value: Any) -> dict[str, Any]:
 
 
 def _csv_value(value: Any) -> Any:
+    if isinstance(value, dict):  # inputs.derived: the rule of each derived body value
+        return "; ".join(f"{k} = {v}" for k, v in value.items())
     if isinstance(value, list | tuple):
         return ";".join(str(v) for v in value)
     if value is None or (isinstance(value, float) and not math.isfinite(value)):

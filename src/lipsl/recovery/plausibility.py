@@ -108,11 +108,13 @@ def _span(length: float, z0: float) -> float:
 
 
 def _source(v: dict) -> str:
+    """Where the reach comes from, in words (no semicolon: CSV cells join lines with it)."""
     if v["reach_given"]:
         return "max_leg_length"
     derived = " = z0 / 0.530" if not v["height_given"] else ""
     return (
-        f"0.643 H: hip to ankle plus the foot length, Winter 2009; H = {v['height']:.3g} m{derived}"
+        f"0.643 H with H = {v['height']:.3g} m{derived}: hip to ankle plus the foot length, "
+        "Winter 2009"
     )
 
 
@@ -134,7 +136,7 @@ def _step_texts(code: int, v: dict, prefix: str = "") -> list[str]:
             f"{v['lift_swing']:.4g} m, {beyond}"
         )
     if code & REACH:
-        hint = "" if v["reach_given"] else "; max_leg_length makes the reach a constraint"
+        hint = "" if v["reach_given"] else ", which max_leg_length makes a constraint"
         out.append(
             f"{prefix}the landing is beyond the leg's reach: at touchdown the swing leg, "
             f"from the pelvis ({z0:.4g} m high) to the landing point "
