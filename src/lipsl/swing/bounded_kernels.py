@@ -40,10 +40,13 @@ from .reachable import (
     COS,
     SIN,
     abs_sin_integral,
+    arc_sign,
     bang_endpoint,
     linear_moments,
     minimum_bound,
     square_moments,
+    switch_point,
+    switch_range,
 )
 
 __all__ = [
@@ -62,8 +65,6 @@ __all__ = [
     "minimum_bound",
 ]
 
-_HALF_PI = 0.5 * math.pi
-
 #: Status codes of :func:`bounded_solve`.
 ZERO, UNSATURATED, SATURATED, BANG, INFEASIBLE, FAILED = 0, 1, 2, 3, 4, 5
 #: Relative endpoint residual (in the norm of the inverse Gramian) of the Newton ascent.
@@ -78,6 +79,25 @@ EDGE_TOL = 1e-15
 
 
 @njit
+def _pieces_of(k, phi, beta, big):
+    """Half period ``k`` (after :func:`switch_point` ``k``) in time to go, within ``[0, Theta]``.
+
+    Returns ``(a, b, a_s, b_s, sign)``: the unsaturated window ``[a, b]`` of half width
+    ``beta`` about the switch, then the saturated arc ``[a_s, b_s]`` and the sign of ``u`` there.
+    """
+    c = switch_point(k, phi)
+    lo, hi = max(c - beta, 0.0), min(c + beta, big)
+    return lo, hi, max(c + beta, 0.0), min(c + math.pi - beta, big), arc_sign(k)
+
+
+@njit
+def _gramian_apply(l1, l2, w11, w12, w22):
+    """``W lam`` and ``lam^T W lam`` for the symmetric ``W = (w11, w12; w12, w22)``."""
+    quad = l1 * l1 * w11 + 2.0 * l1 * l2 * w12 + l2 * l2 * w22
+    return l1 * w11 + l2 * w12, l1 * w12 + l2 * w22, quad
+
+
+@njit
 def _evaluate(l1, l2, u_max, big):
     """Endpoint made, unsaturated Gramian and cost pieces of ``u = clip(lam . b)``.
 
@@ -87,33 +107,27 @@ def _evaluate(l1, l2, u_max, big):
     rad = math.hypot(l1, l2)
     if rad <= u_max:
         w11, w12, w22, _ = gramian(big)
-        quad = l1 * l1 * w11 + 2.0 * l1 * l2 * w12 + l2 * l2 * w22
-        return l1 * w11 + l2 * w12, l1 * w12 + l2 * w22, w11, w12, w22, quad, 0.0, 0.0
+        m1, m2, quad = _gramian_apply(l1, l2, w11, w12, w22)
+        return m1, m2, w11, w12, w22, quad, 0.0, 0.0
     phi = math.atan2(l1, l2)
     beta = math.asin(u_max / rad)
     m1 = m2 = w11 = w12 = w22 = sat = lin = 0.0
-    k0 = int(math.floor((-phi - _HALF_PI) / math.pi)) - 1
-    k1 = int(math.ceil((big - phi - _HALF_PI) / math.pi)) + 1
+    k0, k1 = switch_range(phi, big)
     for k in range(k0, k1 + 1):
-        c = phi + _HALF_PI + k * math.pi
-        a, b = max(c - beta, 0.0), min(c + beta, big)
+        a, b, a_s, b_s, sg = _pieces_of(k, phi, beta, big)
         if b > a:
             ss, sc, cc = square_moments(a, b)
             w11 += ss
             w12 += sc
             w22 += cc
-        a, b = max(c + beta, 0.0), min(c + math.pi - beta, big)
-        if b > a:
-            i_s, i_c = linear_moments(a, b)
-            sg = 1.0 if (k + 1) % 2 == 0 else -1.0
+        if b_s > a_s:
+            i_s, i_c = linear_moments(a_s, b_s)
             m1 += sg * u_max * i_s
             m2 += sg * u_max * i_c
-            sat += b - a
+            sat += b_s - a_s
             lin += sg * (l1 * i_s + l2 * i_c)
-    m1 += l1 * w11 + l2 * w12
-    m2 += l1 * w12 + l2 * w22
-    quad = l1 * l1 * w11 + 2.0 * l1 * l2 * w12 + l2 * l2 * w22
-    return m1, m2, w11, w12, w22, quad, sat, lin
+    f1, f2, quad = _gramian_apply(l1, l2, w11, w12, w22)
+    return m1 + f1, m2 + f2, w11, w12, w22, quad, sat, lin
 
 
 @njit
@@ -252,7 +266,7 @@ def bounded_solve(big, d1, d2, u_max, mode, l1w, l2w, need_bound=True, phi_w=mat
     peak = sinusoid_peak(l1, l2, big)
     if peak <= u_max:
         w11, w12, w22, _ = gramian(big)
-        m1, m2 = l1 * w11 + l2 * w12, l1 * w12 + l2 * w22
+        m1, m2, _ = _gramian_apply(l1, l2, w11, w12, w22)
         return UNSATURATED, jhat, l1, l2, m1, m2, w11, w12, w22, peak, nan, math.atan2(l1, l2)
     if mode == BOTH and not need_bound and math.isfinite(phi_w):
         c1, c2 = math.sin(phi_w), math.cos(phi_w)
@@ -366,17 +380,13 @@ def fill_pieces(l1, l2, u_max, big, phi, out_a, out_b, out_s):
         phi = math.atan2(l1, l2)
         beta = math.asin(u_max / rad)
     n = 0
-    k0 = int(math.floor((-phi - _HALF_PI) / math.pi)) - 1
-    k1 = int(math.ceil((big - phi - _HALF_PI) / math.pi)) + 1
+    k0, k1 = switch_range(phi, big)
     for k in range(k0, k1 + 1):
-        c = phi + _HALF_PI + k * math.pi
-        a, b = max(c - beta, 0.0), min(c + beta, big)
+        a, b, a_s, b_s, sg = _pieces_of(k, phi, beta, big)
         if b > a:
             out_a[n], out_b[n], out_s[n] = a, b, 0.0
             n += 1
-        a, b = max(c + beta, 0.0), min(c + math.pi - beta, big)
-        if b > a:
-            out_a[n], out_b[n] = a, b
-            out_s[n] = 1.0 if (k + 1) % 2 == 0 else -1.0
+        if b_s > a_s:
+            out_a[n], out_b[n], out_s[n] = a_s, b_s, sg
             n += 1
     return n

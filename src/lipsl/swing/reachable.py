@@ -22,11 +22,14 @@ __all__ = [
     "BOTH",
     "COS",
     "SIN",
+    "arc_sign",
     "bang_endpoint",
     "linear_moments",
     "minimum_bound",
     "moments",
     "square_moments",
+    "switch_point",
+    "switch_range",
 ]
 
 _HALF_PI = 0.5 * math.pi
@@ -59,17 +62,39 @@ def linear_moments(a, b):
 
 
 @njit
+def switch_range(phi, big):
+    """Indices ``k0 .. k1`` of the zeros of ``cos(sigma - phi)`` bounding pieces of ``[0, Theta]``.
+
+    The zeros are :func:`switch_point` ``(k, phi)``; the range has one spare zero each side.
+    """
+    k0 = int(math.floor((-phi - _HALF_PI) / math.pi)) - 1
+    k1 = int(math.ceil((big - phi - _HALF_PI) / math.pi)) + 1
+    return k0, k1
+
+
+@njit
+def switch_point(k, phi):
+    """Zero ``k`` of ``cos(sigma - phi)`` in time to go: ``phi + pi/2 + k pi`` [-]."""
+    return phi + _HALF_PI + k * math.pi
+
+
+@njit
+def arc_sign(k):
+    """Sign of ``cos(sigma - phi)`` on the half period after zero ``k`` (+1 for odd ``k``)."""
+    return 1.0 if (k + 1) % 2 == 0 else -1.0
+
+
+@njit
 def bang_endpoint(phi, big):
     """Bang-bang endpoint ``E(phi) = int b sign(cos(sigma - phi))`` and ``dE/dphi``."""
     e1 = e2 = f1 = f2 = 0.0
-    k0 = int(math.floor((-phi - _HALF_PI) / math.pi)) - 1
-    k1 = int(math.ceil((big - phi - _HALF_PI) / math.pi)) + 1
+    k0, k1 = switch_range(phi, big)
     for k in range(k0, k1 + 1):
-        z = phi + _HALF_PI + k * math.pi
+        z = switch_point(k, phi)
         a, b = max(z, 0.0), min(z + math.pi, big)
         if b > a:
             i_s, i_c = linear_moments(a, b)
-            sg = 1.0 if (k + 1) % 2 == 0 else -1.0
+            sg = arc_sign(k)
             e1 += sg * i_s
             e2 += sg * i_c
         if 0.0 < z < big:
