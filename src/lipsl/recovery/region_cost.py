@@ -36,7 +36,7 @@ import math
 from ..model.compiled import njit
 from ..model.perturbation import effective_capture_point_hat, forced_pelvis_hat
 from ..step.capture_cost import capture_row
-from ..step.search import GRID_STEP, TIE_ATOL
+from ..step.search import FD_STEP, GRID_STEP, TIE_ATOL, central_differences
 from ..swing import kernels as K
 from ..swing import polynomial as P
 from ..swing.forced import forced_swing_cost_hat
@@ -61,8 +61,6 @@ PARAMS = tuple(f"{n}_x" for n in PLANE) + tuple(f"{n}_y" for n in PLANE)
 PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
 N_PARAMS = len(PARAMS)
 _TR, _FAM, _FREE, _LAT = 18, 19, 20, 21
-#: Central-difference step in Theta (polynomial families).
-FD_STEP = 2e-5
 
 
 @njit
@@ -302,7 +300,7 @@ def region_cost(theta, p, order):
     h = FD_STEP
     jm = _polynomial_value(max(theta - h, 1e-12), p)
     jp = _polynomial_value(theta + h, p)
-    return j0, (jp - jm) / (2.0 * h), (jp - 2.0 * j0 + jm) / (h * h)
+    return central_differences(j0, jm, jp, h)
 
 
 @njit

@@ -29,7 +29,7 @@ import numpy as np
 from ..model.compiled import njit
 from ..swing import kernels as K
 from ..swing import polynomial as P
-from .search import GRID_STEP, THETA_MAX, TIE_ATOL
+from .search import FD_STEP, GRID_STEP, THETA_MAX, TIE_ATOL, central_differences
 
 __all__ = [
     "NPARAM",
@@ -53,8 +53,6 @@ POLY_ROW = 15
 #: Parameters of a case: x plane (x0, nu0, s0, sig0, b), y plane (same), has_y, free, family.
 NPARAM = 13
 _HAS_Y, _FREE, _FAMILY = 10, 11, 12
-#: Finite-difference step in Theta for the polynomial families.
-FD_STEP = 2e-5
 
 
 @njit
@@ -180,7 +178,7 @@ def polynomial_cost(theta, p, order):
     h = FD_STEP
     jm = _value_at(max(theta - h, 1e-12), p)
     jp = _value_at(theta + h, p)
-    return j0, (jp - jm) / (2.0 * h), (jp - 2.0 * j0 + jm) / (h * h)
+    return central_differences(j0, jm, jp, h)
 
 
 @njit

@@ -40,12 +40,14 @@ from ..model.compiled import njit
 
 __all__ = [
     "CANDIDATES",
+    "FD_STEP",
     "GRID_STEP",
     "MAX_ITERATIONS",
     "THETA_MAX",
     "TIE_ATOL",
     "TIE_RTOL",
     "better",
+    "central_differences",
     "newton",
     "search",
 ]
@@ -64,9 +66,18 @@ TIE_ATOL = 1e-18
 CANDIDATES = 3
 #: Newton iteration cap.
 MAX_ITERATIONS = 40
+#: Central-difference step in Theta for evaluators without analytic derivatives (their
+#: Newton ``step_tol`` is then 1e-7).
+FD_STEP = 2e-5
 #: Converged costs below this multiple of the absolute tie tolerance get one more Newton step.
 _POLISH = 1e6
 _INF = math.inf
+
+
+@njit
+def central_differences(j0, jm, jp, h):
+    """``(J, J', J'')`` from the costs at ``Theta`` and ``Theta -/+ h`` (central differences)."""
+    return j0, (jp - jm) / (2.0 * h), (jp - 2.0 * j0 + jm) / (h * h)
 
 
 @njit
