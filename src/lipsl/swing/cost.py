@@ -14,7 +14,9 @@ from . import kernels as K
 from . import polynomial as P
 
 __all__ = [
+    "FAMILIES",
     "PEAK_SAMPLES",
+    "TOUCHDOWN",
     "TORQUE_RTOL",
     "peak_control",
     "swing_cost",
@@ -22,6 +24,10 @@ __all__ = [
     "swing_peak_hat",
 ]
 
+#: Trajectory families by name (codes in :data:`lipsl.swing.polynomial.FAMILY_CODES`).
+FAMILIES = ("optimal", "cubic", "quintic")
+#: Touchdown conditions of the swing foot: velocity zero, or free.
+TOUCHDOWN = ("zero", "free")
 #: Samples of a polynomial family's control in its peak search (then Newton on two maxima).
 PEAK_SAMPLES = 129
 #: A peak torque within this relative margin of ``max_torque`` respects the bound.

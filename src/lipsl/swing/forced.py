@@ -41,12 +41,12 @@ from ..model.perturbation import (
 from ..model.validation import InputError, check_finite, check_nonnegative, check_positive
 from . import kernels as K
 from . import polynomial as P
-from .cost import PEAK_SAMPLES, swing_cost_hat, swing_peak_hat
+from .cost import FAMILIES, PEAK_SAMPLES, TOUCHDOWN, swing_cost_hat, swing_peak_hat
 from .pull_response import pull_response_hat
-from .solution import FAMILIES, TOUCHDOWN
 
 __all__ = [
     "ForcedSwing",
+    "control_history",
     "forced_free_response",
     "forced_peak_control",
     "forced_swing_cost",
@@ -175,7 +175,7 @@ def forced_peak_control(
 
 
 @njit
-def _u_loop(th, big, x0, nu0, s0, sig0, xl, al, tr, family, free, out):
+def _control_loop(th, big, x0, nu0, s0, sig0, xl, al, tr, family, free, out):
     # u(theta) of one swing at the times th (optimal: the sinusoid; else q(s) - x_p)
     if family == P.OPTIMAL:
         y, dy = forced_free_response(big, x0, nu0, s0, sig0, al, tr)
@@ -189,6 +189,23 @@ def _u_loop(th, big, x0, nu0, s0, sig0, xl, al, tr, family, free, out):
     for i in range(th.size):
         u = P.polynomial_control(big, 0.0, 0.0, q, n, th[i] / big)[0]
         out[i] = u - forced_pelvis_hat(th[i], x0, nu0, al, tr)[0]
+
+
+def control_history(th, big, x0, nu0, s0, sig0, x_land, alpha, theta_r, family, free):
+    """Swing control ``u(theta)`` [m] of one swing (no torque bound) at the times ``th``.
+
+    Dimensionless (``tau = m z0 omega0^2 u``): ``th`` any shape of ``omega0 t`` in
+    ``[0, big]``, ``big = omega0 T``, the lift-off state ``x0, nu0, s0, sig0`` [m] and the
+    landing ``x_land`` [m] as in :func:`forced_swing_cost_hat`; ``alpha = 0`` or
+    ``theta_r = 0`` is the swing without a pull. ``family``: integer code of
+    :mod:`lipsl.swing.polynomial`; ``free``: free touchdown velocity.
+    """
+    th = np.asarray(th, dtype=float)
+    flat = np.ascontiguousarray(th).reshape(-1)
+    u = np.empty(flat.size)
+    args = (big, x0, nu0, s0, sig0, x_land, alpha, theta_r)
+    _control_loop(flat, *(float(v) for v in args), int(family), bool(free), u)
+    return u.reshape(th.shape)
 
 
 @dataclass(frozen=True)
@@ -254,12 +271,10 @@ class ForcedSwing:
         big, x0, nu0, s0, sig0, alpha, tr = self._dimless()
         w = self.body.omega
         th = w * np.clip(np.asarray(t, float), 0.0, self.duration)
-        flat = np.ascontiguousarray(th, dtype=float).reshape(-1)
-        u = np.empty(flat.size)
         code = P.FAMILY_CODES[self.trajectory_family]
         free = self.touchdown_velocity == "free"
-        _u_loop(flat, big, x0, nu0, s0, sig0, self.landing, alpha, tr, code, free, u)
-        return self.body.torque_scale * w * w * u.reshape(th.shape)
+        u = control_history(th, big, x0, nu0, s0, sig0, self.landing, alpha, tr, code, free)
+        return self.body.torque_scale * w * w * u
 
 
 def solve_pulled_swing(

@@ -37,7 +37,8 @@ from ..model.validation import InputError, check_choice, check_finite, check_pos
 from . import kernels as K
 from . import polynomial as P
 from .bounded import bounded_swing
-from .cost import TORQUE_RTOL, peak_control, swing_cost
+from .cost import FAMILIES, TORQUE_RTOL, TOUCHDOWN, peak_control, swing_cost
+from .forced import control_history
 
 __all__ = [
     "FAMILIES",
@@ -48,9 +49,6 @@ __all__ = [
     "solve_swing",
     "swing_cost",
 ]
-
-FAMILIES = ("optimal", "cubic", "quintic")
-TOUCHDOWN = ("zero", "free")
 
 
 @dataclass(frozen=True)
@@ -114,16 +112,14 @@ class SwingSolution:
 
     def _u_hat(self, th: np.ndarray) -> np.ndarray:
         d = self._data
-        big = self.body.omega * self.duration
-        if self.trajectory_family == "optimal":
-            if "bounded" in d:
-                return d["bounded"].control(th)
-            return d["lam1"] * np.sin(big - th) + d["lam2"] * np.cos(big - th)
-        s = th / big
-        n = len(d["coeffs"])
-        q = P.polynomial_u_coefficients(big, _padded(d["coeffs"]), n)[:n]
-        xp = self.liftoff.pelvis_position * np.cosh(th) + d["nu0"] * np.sinh(th)
-        return np.polyval(q[::-1], s) - xp
+        if "bounded" in d:
+            return d["bounded"].control(th)
+        lo = self.liftoff
+        return control_history(
+            th, self.body.omega * self.duration, lo.pelvis_position, d["nu0"],
+            lo.swing_position, d["sig0"], self.landing, 0.0, 0.0,
+            P.FAMILY_CODES[self.trajectory_family], self.touchdown_velocity == "free",
+        )  # fmt: skip
 
     def torque(self, t, plane: str = "x") -> np.ndarray:
         """Swing torque tau(t) [N m] at times ``t`` [s] in ``[0, duration]``.
@@ -397,8 +393,3 @@ def _bounded_path(res, x0, nu0, s0, sig0):
         return y + fy, dy + fdy
 
     return path
-
-
-def _padded(coeffs) -> tuple[float, ...]:
-    """Coefficients as the 6-tuple of :mod:`lipsl.swing.polynomial` (zeros appended)."""
-    return tuple(float(c) for c in coeffs) + (0.0,) * (6 - len(coeffs))
