@@ -154,18 +154,7 @@ class Simulation:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary; unavailable values are ``None`` with ``reason`` set."""
-        keys = (
-            "mass_ratio",
-            "duration",
-            "planned_landing",
-            "pelvis_position",
-            "pelvis_velocity",
-            "swing_position",
-            "swing_velocity",
-            "capture_point",
-            "capture_error",
-            "landing_error",
-        )
+        keys = ("mass_ratio", "duration", *PLANE_KEYS)
         out: dict[str, Any] = {k: getattr(self, k) for k in keys}
         out["cost"] = self.solution.cost if self.solution is not None else None
         out["after_touchdown"] = self.after.to_dict() if self.after is not None else None
