@@ -31,9 +31,14 @@ def _limits(fr: dict[str, np.ndarray], width: float) -> tuple[float, float]:
     return lo - pad, hi + pad
 
 
+def _view_height(fr: dict[str, np.ndarray]) -> float:
+    """Height of the side view [m]: from 0.08 m below the ground to 1.25 z0."""
+    return float(fr["pelvis_height"][0]) * 1.25 + 0.08
+
+
 def _setup(ax: Any, fr: dict[str, np.ndarray], aspect: float = 1.6) -> None:
     z0 = float(fr["pelvis_height"][0])
-    lo, hi = _limits(fr, aspect * (z0 * 1.25 + 0.08))
+    lo, hi = _limits(fr, aspect * _view_height(fr))
     ax.set_xlim(lo, hi)
     ax.set_ylim(-0.08, z0 * 1.25)
     ax.set_aspect("equal")
@@ -73,6 +78,36 @@ def _legend(ax: Any) -> None:
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0.0)
 
 
+def _gif_writer(fps: int) -> Any:
+    """Pillow GIF writer of matplotlib (a clear message when Pillow is missing)."""
+    from matplotlib.animation import PillowWriter
+
+    try:
+        import PIL  # noqa: F401
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise ImportError("animations need Pillow: pip install 'lipsl[plot]'") from None
+    return PillowWriter(fps=fps)
+
+
+def _phase_label(fr: dict[str, np.ndarray], i: int) -> str:
+    phase = "swing" if fr["swing_phase"][i] else "after touchdown"
+    return f"t = {fr['t'][i]:.2f} s ({phase})"
+
+
+def _write_gif(plt: Any, fig: Any, writer: Any, path: str | Path, n: int, draw: Any) -> Path:
+    """Lay out ``fig`` once at frame 0, then write frames ``0 .. n-1`` (``draw(i)``) and close."""
+    draw(0)
+    fig.canvas.draw()  # lay out once (constrained layout), then freeze it for speed
+    fig.set_layout_engine("none")
+    path = Path(path)
+    with plt.rc_context({"savefig.bbox": "standard"}), writer.saving(fig, str(path), DPI):
+        for i in range(n):  # one draw per frame
+            draw(i)
+            writer.grab_frame()
+    plt.close(fig)
+    return path
+
+
 def animate_step(
     frames: dict[str, np.ndarray], path: str | Path, *, title: str = "", fps: int = 12
 ) -> Path:
@@ -93,12 +128,7 @@ def animate_step(
     -------
     pathlib.Path
     """
-    from matplotlib.animation import PillowWriter
-
-    try:
-        import PIL  # noqa: F401
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise ImportError("animations need Pillow: pip install 'lipsl[plot]'") from None
+    writer = _gif_writer(fps)
     plt = pyplot()
     fr = frames
     fig, ax = plt.subplots(figsize=(7.8, 3.4), constrained_layout=True)
@@ -116,20 +146,9 @@ def animate_step(
         pose[:] = _pose(ax, fr, i)
         trail.set_data(fr["pelvis_position"][: i + 1], fr["pelvis_height"][: i + 1])
         cp.set_data([fr["capture_point"][i]], [0.0])
-        phase = "swing" if fr["swing_phase"][i] else "after touchdown"
-        label.set_text(f"t = {fr['t'][i]:.2f} s ({phase})")
+        label.set_text(_phase_label(fr, i))
 
-    draw(0)
-    fig.canvas.draw()  # lay out once (constrained layout), then freeze it for speed
-    fig.set_layout_engine("none")
-    path = Path(path)
-    writer = PillowWriter(fps=fps)
-    with plt.rc_context({"savefig.bbox": "standard"}), writer.saving(fig, str(path), DPI):
-        for i in range(len(fr["t"])):  # one draw per frame
-            draw(i)
-            writer.grab_frame()
-    plt.close(fig)
-    return path
+    return _write_gif(plt, fig, writer, path, len(fr["t"]), draw)
 
 
 def _time_labels(ax: Any, fr: dict[str, np.ndarray]) -> None:

@@ -16,7 +16,16 @@ from typing import Any
 import numpy as np
 
 from ._style import COLORS, pyplot
-from .animation import DPI, TRAILING, _legend, _pose, _setup
+from .animation import (
+    TRAILING,
+    _gif_writer,
+    _legend,
+    _phase_label,
+    _pose,
+    _setup,
+    _view_height,
+    _write_gif,
+)
 
 __all__ = ["animate_top_side"]
 
@@ -55,7 +64,7 @@ def _top_pose(ax: Any, fr: dict[str, np.ndarray], i: int) -> list[Any]:
 def _layout(plt: Any, fr: dict[str, np.ndarray], title: str) -> tuple[Any, Any, Any]:
     """The figure: top view above the side view, equal scales and widths, one legend below."""
     lo, hi = _top_limits(fr)
-    z_span = float(fr["pelvis_height"][0]) * 1.25 + 0.08  # the side view's height (_setup)
+    z_span = _view_height(fr)
     fig, (top, side) = plt.subplots(
         2, 1, figsize=(8.2, 7.4), constrained_layout=True,
         gridspec_kw={"height_ratios": [hi - lo, z_span]},  # equal scales: equal widths
@@ -100,12 +109,7 @@ def animate_top_side(
     -------
     pathlib.Path
     """
-    from matplotlib.animation import PillowWriter
-
-    try:
-        import PIL  # noqa: F401
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise ImportError("animations need Pillow: pip install 'lipsl[plot]'") from None
+    writer = _gif_writer(fps)
     plt = pyplot()
     fr = frames
     fig, top, side = _layout(plt, fr, title)
@@ -122,17 +126,6 @@ def animate_top_side(
         trails[1].set_data(fr["pelvis_position"][: i + 1], fr["pelvis_height"][: i + 1])
         cps[0].set_data([fr["capture_point"][i]], [fr["capture_point_y"][i]])
         cps[1].set_data([fr["capture_point"][i]], [0.0])
-        phase = "swing" if fr["swing_phase"][i] else "after touchdown"
-        label.set_text(f"t = {fr['t'][i]:.2f} s ({phase})")
+        label.set_text(_phase_label(fr, i))
 
-    draw(0)
-    fig.canvas.draw()  # lay out once (constrained layout), then freeze it for speed
-    fig.set_layout_engine("none")
-    path = Path(path)
-    writer = PillowWriter(fps=fps)
-    with plt.rc_context({"savefig.bbox": "standard"}), writer.saving(fig, str(path), DPI):
-        for i in range(len(fr["t"])):
-            draw(i)
-            writer.grab_frame()
-    plt.close(fig)
-    return path
+    return _write_gif(plt, fig, writer, path, len(fr["t"]), draw)
