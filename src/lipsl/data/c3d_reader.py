@@ -82,22 +82,15 @@ except Exception as exc:
     json.dump({"error": detail}, open(out + ".json", "w"))
     sys.exit(0)
 p = c["parameters"]
-def value(group, key):
+def value(group, key, flat=True):
     try:
         v = p[group][key]["value"]
     except (KeyError, TypeError):
         return None
     if isinstance(v, (list, tuple)):
         return [str(x) for x in v]
-    return np.ravel(np.asarray(v, dtype=float)).tolist()
-def nested(group, key):
-    try:
-        v = p[group][key]["value"]
-    except (KeyError, TypeError):
-        return None
-    if isinstance(v, (list, tuple)):
-        return [str(x) for x in v]
-    return np.asarray(v, dtype=float).tolist()
+    v = np.asarray(v, dtype=float)
+    return (np.ravel(v) if flat else v).tolist()
 ev = c["header"].get("events", {})
 header_events = [
     [str(lab), float(t)]
@@ -107,7 +100,7 @@ header_events = [
 meta = {
     "event_labels": value("EVENT", "LABELS") or [],
     "event_contexts": value("EVENT", "CONTEXTS") or [],
-    "event_times": nested("EVENT", "TIMES"),
+    "event_times": value("EVENT", "TIMES", flat=False),
     "header_events": header_events,
     "actual_start": value("TRIAL", "ACTUAL_START_FIELD"),
     "labels": value("POINT", "LABELS") or [],

@@ -14,6 +14,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -30,6 +31,22 @@ __all__ = [
     "lowpass_runs",
     "pass_cutoff",
 ]
+
+
+def _missing_rows(arr: np.ndarray) -> np.ndarray:
+    """Rows (along the first axis) of ``arr`` with any NaN, as a boolean mask."""
+    return np.isnan(arr.reshape(arr.shape[0], -1)).any(axis=1)
+
+
+def _each_run(
+    arr: np.ndarray, ok: np.ndarray, longer_than: int, fn: Callable[[np.ndarray], np.ndarray]
+) -> np.ndarray:
+    """``fn`` on each run of ``ok`` rows longer than ``longer_than`` rows; NaN elsewhere."""
+    out = np.full_like(arr, np.nan)
+    for a, b in runs(ok):
+        if b - a > longer_than:
+            out[a:b] = fn(arr[a:b])
+    return out
 
 
 def fill_gaps(
@@ -74,7 +91,7 @@ def fill_gaps(
     """
     arr = np.array(x, dtype=float)
     flat = arr.reshape(arr.shape[0], -1)
-    missing = np.isnan(flat).any(axis=1)
+    missing = _missing_rows(arr)
     if not missing.any():
         return arr, 0
     n = missing.size
@@ -193,14 +210,10 @@ def derivative(x: np.ndarray, rate: float) -> np.ndarray:
         Derivative, same shape.
     """
     arr = np.asarray(x, dtype=float)
-    ok = ~np.isnan(arr.reshape(arr.shape[0], -1)).any(axis=1)
+    ok = ~_missing_rows(arr)
     if ok.all() and arr.shape[0] > 1:
         return np.gradient(arr, 1.0 / rate, axis=0)
-    out = np.full_like(arr, np.nan)
-    for a, b in runs(ok):
-        if b - a > 1:
-            out[a:b] = np.gradient(arr[a:b], 1.0 / rate, axis=0)
-    return out
+    return _each_run(arr, ok, 1, lambda run: np.gradient(run, 1.0 / rate, axis=0))
 
 
 def fill_short_gaps(
@@ -231,7 +244,7 @@ def fill_short_gaps(
     """
     arr = np.array(x, dtype=float)
     flat = arr.reshape(arr.shape[0], -1)
-    missing = np.isnan(flat).any(axis=1)
+    missing = _missing_rows(arr)
     flat[missing] = np.nan
     n = missing.size
     fill, left = [], []
@@ -272,12 +285,9 @@ def lowpass_runs(
         Filtered samples, same shape, NaN where missing or unfilterable.
     """
     arr = np.asarray(x, dtype=float)
-    ok = ~np.isnan(arr.reshape(arr.shape[0], -1)).any(axis=1)
+    ok = ~_missing_rows(arr)
     if ok.all():
         return lowpass(arr, rate, cutoff, order=order, source=source)
-    out = np.full_like(arr, np.nan)
-    need = 3 * (order + 1)
-    for a, b in runs(ok):
-        if b - a > need:
-            out[a:b] = lowpass(arr[a:b], rate, cutoff, order=order, source=source)
-    return out
+    return _each_run(
+        arr, ok, 3 * (order + 1), lambda run: lowpass(run, rate, cutoff, order=order, source=source)
+    )

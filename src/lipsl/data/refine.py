@@ -35,6 +35,20 @@ EVENT_CUTOFF = 20.0
 SLOW_PHASE = 0.03
 
 
+def _forward(time: np.ndarray, x: np.ndarray, i_c: int, reverse: bool):
+    """Times, samples and ``i_c`` as float arrays, time reversed (``t -> -t``) for ``reverse``."""
+    t = np.asarray(time, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if reverse:
+        t, x, i_c = -t[::-1], x[::-1], t.size - i_c
+    return t, x, i_c, float(t[1] - t[0])
+
+
+def _candidates(tw: np.ndarray, dt: float) -> np.ndarray:
+    """Change-point candidates inside the window ``tw``: a grid of :data:`GRID` frames."""
+    return np.arange(tw[1], tw[-2], GRID * dt)
+
+
 def refine_onset(
     time: np.ndarray,
     p: np.ndarray,
@@ -73,11 +87,7 @@ def refine_onset(
     float or None
         Event time [s]; None when the window lacks data (gap, edge of the record).
     """
-    t = np.asarray(time, dtype=float)
-    x = np.asarray(p, dtype=float)
-    if reverse:
-        t, x, i_c = -t[::-1], x[::-1], t.size - i_c
-    dt = float(t[1] - t[0])
+    t, x, i_c, dt = _forward(time, p, i_c, reverse)
     n_rest = max(int(round(rest_time / dt)), 3)
     a = i_c - n_rest
     if a < 0 or i_c >= t.size:
@@ -96,7 +106,7 @@ def refine_onset(
     if e >= cap or not np.all(np.isfinite(x[a : e + 2])):
         return None
     tw, pw = t[a : e + 2], x[a : e + 2] - c
-    cand = np.arange(tw[1], tw[-2], GRID * dt)
+    cand = _candidates(tw, dt)
     if cand.size == 0:
         return None
     basis = np.clip(tw[None, :] - cand[:, None], 0.0, None) ** 2
@@ -145,11 +155,7 @@ def speed_corner(
     float or None
         Corner time [s]; None when the window lacks data.
     """
-    t = np.asarray(time, dtype=float)
-    v = np.asarray(speed, dtype=float)
-    if reverse:
-        t, v, i_c = -t[::-1], v[::-1], t.size - i_c
-    dt = float(t[1] - t[0])
+    t, v, i_c, dt = _forward(time, speed, i_c, reverse)
     e = max(i_c, 0)
     while e < v.size - 1 and not v[e] >= level:
         e += 1
@@ -157,7 +163,7 @@ def speed_corner(
     if e >= v.size - 1 or a < 0 or not np.all(np.isfinite(v[a : e + 1])):
         return None
     tw, vw = t[a : e + 1], v[a : e + 1]
-    cand = np.arange(tw[1], tw[-2], GRID * dt)
+    cand = _candidates(tw, dt)
     best, t0 = np.inf, None
     ones = np.ones_like(tw)
     for c in cand:
