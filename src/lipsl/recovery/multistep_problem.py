@@ -65,21 +65,17 @@ class _Problem:
             rem = np.maximum(rem - t, 0.0)
         return {k: np.stack(v, axis=1) for k, v in out.items()}
 
+    def swing_args(self, w):
+        """Per-step arguments of the forced swing cost after the durations, from :meth:`walk`.
+
+        Lift-off states ``x0, nu0, s0, sig0``, landings, the pull and the pull still left.
+        """
+        return w["x0"], w["nu0"], w["s0"], w["sig0"], w["land"], self.alpha, w["rem"]
+
     def costs(self, th, z):
         """Per-step dimensionless costs (G, N) and landing points (G, N)."""
         w = self.walk(th, z)
-        j = _cost(
-            th,
-            w["x0"],
-            w["nu0"],
-            w["s0"],
-            w["sig0"],
-            w["land"],
-            self.alpha,
-            w["rem"],
-            family=self.family,
-            touchdown=self.touchdown,
-        )
+        j = _cost(th, *self.swing_args(w), family=self.family, touchdown=self.touchdown)
         return j, w["pos"]
 
     def quadratic(self, th):
@@ -304,15 +300,6 @@ def _finish(prob, th, z):
     data = prob.walk(th[None], z)
     j, pos = prob.costs(th[None], z)
     peak = forced_peak_control(
-        th[None],
-        data["x0"],
-        data["nu0"],
-        data["s0"],
-        data["sig0"],
-        data["land"],
-        prob.alpha,
-        data["rem"],
-        family=prob.family,
-        touchdown=prob.touchdown,
+        th[None], *prob.swing_args(data), family=prob.family, touchdown=prob.touchdown
     )
     return th, pos[0], j[0], peak[0], float(data["xi"][0, -1])
