@@ -54,20 +54,13 @@ import operator
 from dataclasses import dataclass
 
 from ..model.body import STANDARD_GRAVITY, Body, LiftoffState
-from ..model.validation import InputError, check_nonnegative, check_positive
+from ..model.validation import InputError, check_nonnegative, check_positive, check_scalar
 from .capture_point import BaselineStep, check_max_step_length, check_step_time
 from .frontal import lateral_capture_point
 
 __all__ = ["CaptureRegions", "NStepCapture", "capture_region_radii", "steps_to_capture"]
 
 _REL_TOL = 1e-12
-
-
-def _scalar(name: str, value: float, check) -> float:
-    arr = check(name, value)
-    if arr.ndim:
-        raise InputError(f"{name} must be a scalar (got shape {arr.shape})")
-    return float(arr)
 
 
 @dataclass(frozen=True)
@@ -132,11 +125,11 @@ def capture_region_radii(
         ``d[0] = r`` and ``d[N] = (l_max - r + d[N-1]) exp(-omega0 dt_s) + r`` (module notes,
         Koolen et al. 2012); ``d_inf = r + l_max E / (1 - E)``, ``E = exp(-omega0 dt_s)``.
     """
-    z0 = _scalar("pelvis_height", pelvis_height, check_positive)
-    dt = _scalar("min_step_time", min_step_time, check_positive)
-    l_max = _scalar("max_step_length", max_step_length, check_positive)
-    r = _scalar("cop_reach", cop_reach, check_nonnegative)
-    g = _scalar("gravity", gravity, check_positive)
+    z0 = check_scalar("pelvis_height", pelvis_height, check_positive)
+    dt = check_scalar("min_step_time", min_step_time, check_positive)
+    l_max = check_scalar("max_step_length", max_step_length, check_positive)
+    r = check_scalar("cop_reach", cop_reach, check_nonnegative)
+    g = check_scalar("gravity", gravity, check_positive)
     if isinstance(steps, bool):
         raise InputError(f"steps must be a non-negative integer (got {steps!r})")
     try:
@@ -245,11 +238,11 @@ def _reach(
     smallest of its reaches (``cop_sides`` holds the medial and lateral reach when known).
     """
     if cop_front is None and cop_back is None:
-        return _scalar("cop_reach", cop_reach, check_nonnegative)
+        return check_scalar("cop_reach", cop_reach, check_nonnegative)
     if cop_reach:
         raise InputError("give cop_reach or cop_front/cop_back, not both")
-    front = _scalar("cop_front", 0.0 if cop_front is None else cop_front, check_nonnegative)
-    back = _scalar("cop_back", 0.0 if cop_back is None else cop_back, check_nonnegative)
+    front = check_scalar("cop_front", 0.0 if cop_front is None else cop_front, check_nonnegative)
+    back = check_scalar("cop_back", 0.0 if cop_back is None else cop_back, check_nonnegative)
     if lateral:
         return min(front, back, *cop_sides)
     return front if xi0 >= 0 else back

@@ -28,7 +28,7 @@ from dataclasses import asdict, dataclass, fields
 from typing import Any
 
 from ..model.body import Body, LiftoffState
-from ..model.validation import InputError, check_positive
+from ..model.validation import InputError, check_scalar
 from ..step.point_foot import NO_STEP_TOLERANCE
 from .frontal import LateralLegs, lateral_capture_point
 
@@ -104,18 +104,12 @@ def check_max_step_length(max_step_length: float | None) -> float | None:
     """Validate an optional maximum step length [m] (``None`` = unlimited)."""
     if max_step_length is None:
         return None
-    value = check_positive("max_step_length", max_step_length)
-    if value.ndim:
-        raise InputError(f"max_step_length must be a scalar (got shape {value.shape})")
-    return float(value)
+    return check_scalar("max_step_length", max_step_length)
 
 
 def check_step_time(step_time: float, name: str = "step_time") -> float:
     """Validate a scalar, finite, positive step time [s]."""
-    value = check_positive(name, step_time)
-    if value.ndim:
-        raise InputError(f"{name} must be a scalar (got shape {value.shape})")
-    return float(value)
+    return check_scalar(name, step_time)
 
 
 def is_on_stance_foot(xi0: float, xi0_y: float = 0.0) -> bool:

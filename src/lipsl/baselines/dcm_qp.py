@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.validation import InputError, check_choice, check_positive
+from ..model.validation import InputError, check_choice, check_scalar
 from .capture_point import check_legs
 from .frontal import LateralLegs
 
@@ -44,10 +44,8 @@ class DcmWeights:
 
     def __post_init__(self) -> None:
         for name in ("step_position", "tau", "dcm_offset"):
-            value = check_positive(f"dcm weight {name}", getattr(self, name))
-            if value.ndim:
-                raise InputError(f"dcm weight {name} must be a scalar (got shape {value.shape})")
-            object.__setattr__(self, name, float(value))
+            value = check_scalar(f"dcm weight {name}", getattr(self, name))
+            object.__setattr__(self, name, value)
 
 
 @dataclass(frozen=True)

@@ -15,18 +15,19 @@ from dataclasses import dataclass
 
 from ..model.body import LiftoffState
 from ..model.options import SIDES
-from ..model.validation import InputError, check_choice, check_nonnegative, check_positive
+from ..model.validation import (
+    InputError,
+    check_choice,
+    check_nonnegative,
+    check_positive,
+    check_scalar,
+)
 
 __all__ = ["LateralLegs", "lateral_capture_point"]
 
 
 def _optional(name: str, value: float | None, check) -> float | None:
-    if value is None:
-        return None
-    arr = check(name, value)
-    if arr.ndim:
-        raise InputError(f"{name} must be a scalar (got shape {arr.shape})")
-    return float(arr)
+    return None if value is None else check_scalar(name, value, check)
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from typing import Any
 
 from ..model import anthropometry
 from ..model.body import DEFAULT_BODY_HEIGHT, DEFAULT_BODY_MASS, STANDARD_GRAVITY, Body
-from ..model.validation import InputError, check_choice, check_finite, check_positive
+from ..model.validation import InputError, check_choice, check_finite, check_scalar
 from ..predict import DEFAULTS
 from .dcm_timing import SOLVERS, DcmWeights
 from .xcom import DEFAULT_XCOM_OFFSET, DEFAULT_XCOM_OFFSET_Y
@@ -30,13 +30,6 @@ __all__ = ["BODY_KEYS", "BASELINE_KEYS", "BaselineOptions", "BodyOptions", "spli
 BODY_KEYS = ("body_height", "body_mass", "pelvis_height", "foot_mass", "gravity")
 #: Keywords of :class:`BaselineOptions`.
 BASELINE_KEYS = ("step_time", "xcom_offset", "xcom_offset_y", "cop_reach", "dcm_weights", "solver")
-
-
-def _scalar(name: str, value: Any, check=check_positive) -> float:
-    arr = check(name, value)
-    if arr.ndim:
-        raise InputError(f"{name} must be a scalar (got shape {arr.shape})")
-    return float(arr)
 
 
 @dataclass(frozen=True)
@@ -80,8 +73,8 @@ class BodyOptions:
         for name in ("body_height", "body_mass", "pelvis_height", "foot_mass"):
             value = getattr(self, name)
             if value is not None:
-                object.__setattr__(self, name, _scalar(name, value))
-        object.__setattr__(self, "gravity", _scalar("gravity", self.gravity))
+                object.__setattr__(self, name, check_scalar(name, value))
+        object.__setattr__(self, "gravity", check_scalar("gravity", self.gravity))
         check_choice("table", self.table, anthropometry.TABLES)
 
     @property
@@ -177,11 +170,11 @@ class BaselineOptions:
 
     def __post_init__(self) -> None:
         if self.step_time is not None:
-            object.__setattr__(self, "step_time", _scalar("step_time", self.step_time))
+            object.__setattr__(self, "step_time", check_scalar("step_time", self.step_time))
         for name in ("xcom_offset", "xcom_offset_y"):
-            object.__setattr__(self, name, _scalar(name, getattr(self, name), check_finite))
+            object.__setattr__(self, name, check_scalar(name, getattr(self, name), check_finite))
         if self.cop_reach is not None:
-            reach = _scalar("cop_reach", self.cop_reach, check_finite)
+            reach = check_scalar("cop_reach", self.cop_reach, check_finite)
             if reach < 0 or not math.isfinite(reach):
                 raise InputError(f"cop_reach must be non-negative (got {reach!r})")
             object.__setattr__(self, "cop_reach", reach)

@@ -34,7 +34,7 @@ import math
 
 from ..model.body import Body, LiftoffState
 from ..model.lipm import pelvis_state
-from ..model.validation import InputError, check_finite
+from ..model.validation import check_finite, check_scalar
 from .capture_point import (
     BaselineStep,
     check_legs,
@@ -56,10 +56,7 @@ DEFAULT_XCOM_OFFSET_Y = 0.016
 
 
 def _scalar_offset(name: str, value: float) -> float:
-    b = check_finite(name, value)
-    if b.ndim:
-        raise InputError(f"{name} must be a scalar (got shape {b.shape})")
-    return float(b)
+    return check_scalar(name, value, check_finite)
 
 
 def xcom_step(

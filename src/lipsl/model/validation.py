@@ -7,7 +7,7 @@ The command-line interface turns these into ``lipsl: error: ...`` and exit statu
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
@@ -20,6 +20,7 @@ __all__ = [
     "check_finite",
     "check_nonnegative",
     "check_positive",
+    "check_scalar",
     "finite",
     "nonnegative",
     "positive",
@@ -101,6 +102,19 @@ def check_nonnegative(name: str, value: Any) -> np.ndarray:
         bad = arr[arr < 0] if arr.ndim else arr
         raise InputError(f"{name} must not be negative (got {_fmt(np.asarray(bad).ravel()[0])})")
     return arr
+
+
+def check_scalar(
+    name: str, value: Any, check: Callable[[str, Any], np.ndarray] = check_positive
+) -> float:
+    """``check(name, value)`` (default :func:`check_positive`) of one number, as a float.
+
+    An array (any shape but 0-d) is refused with ``"<name> must be a scalar (got shape ...)"``.
+    """
+    arr = check(name, value)
+    if arr.ndim:
+        raise InputError(f"{name} must be a scalar (got shape {arr.shape})")
+    return float(arr)
 
 
 def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
