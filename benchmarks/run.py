@@ -37,6 +37,7 @@ import time
 import tracemalloc
 
 import numpy as np
+from _states import cases  # benchmarks/_states.py: the random lift-off states
 from torque_limit import torque_limit_rows  # benchmarks/torque_limit.py (issue 15 rows)
 
 import lipsl
@@ -47,28 +48,8 @@ from lipsl.swing.solution import swing_cost
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from multistep import multistep_lines  # noqa: E402  (the multi-step rows, beside this file)
 
-MASS, Z0_RANGE, G = DEFAULTS["foot_mass"], (0.8, 1.0), DEFAULTS["gravity"]
+MASS, G = DEFAULTS["foot_mass"], DEFAULTS["gravity"]
 T_MIN, T_MAX = DEFAULTS["min_duration"], DEFAULTS["max_duration"]
-
-
-def cases(n: int, seed: int = 0, lateral: bool = False) -> dict[str, np.ndarray]:
-    """Random general lift-off states (SI units); ``lateral``: with a frontal-plane state."""
-    rng = np.random.default_rng(seed)
-    out = {
-        "v0": rng.uniform(-1.0, 1.0, n),
-        "x0": rng.uniform(-0.1, 0.1, n),
-        "swing_x0": rng.uniform(-0.3, 0.3, n),
-        "swing_v0": rng.uniform(-0.8, 0.8, n),
-        "pelvis_height": rng.uniform(*Z0_RANGE, n),
-    }
-    if lateral:
-        out.update(
-            y0=rng.uniform(-0.12, -0.05, n),
-            vy0=rng.uniform(-0.6, 0.6, n),
-            swing_y0=rng.uniform(-0.25, -0.15, n),
-            swing_vy0=rng.uniform(-0.5, 0.5, n),
-        )
-    return out
 
 
 #: A non-default body and bounds for the single-call rows.

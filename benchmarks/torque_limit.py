@@ -13,24 +13,13 @@ import os
 import time
 
 import numpy as np
+from _states import cases  # benchmarks/_states.py: the states of benchmarks/run.py
 
 import lipsl
 from lipsl.predict import DEFAULTS
 
 MASS, G = DEFAULTS["foot_mass"], DEFAULTS["gravity"]
 T_MIN, T_MAX = DEFAULTS["min_duration"], DEFAULTS["max_duration"]
-
-
-def cases(n: int, seed: int) -> dict[str, np.ndarray]:
-    """Random general lift-off states (SI units), as in ``benchmarks/run.py``."""
-    rng = np.random.default_rng(seed)
-    return {
-        "v0": rng.uniform(-1.0, 1.0, n),
-        "x0": rng.uniform(-0.1, 0.1, n),
-        "swing_x0": rng.uniform(-0.3, 0.3, n),
-        "swing_v0": rng.uniform(-0.8, 0.8, n),
-        "pelvis_height": rng.uniform(0.8, 1.0, n),
-    }
 
 
 def best_time(fn, repeat: int) -> float:
