@@ -23,6 +23,15 @@ from dataclasses import dataclass
 import numpy as np
 
 G = 9.81
+#: Pelvis markers: name, offset forward and to the left of the pelvis point [m] (0.05 m above).
+PELVIS_MARKERS = (
+    ("LASI", 0.1, 0.12),
+    ("RASI", 0.1, -0.12),
+    ("LPSI", -0.1, 0.05),
+    ("RPSI", -0.1, -0.05),
+)
+#: Metres to the unit of a written file.
+UNIT_SCALE = {"mm": 1000.0, "cm": 100.0, "m": 1.0}
 
 
 @dataclass
@@ -138,12 +147,7 @@ def make_trial(
         local[f"{foot}HEE"] = np.column_stack([u - 0.1, lat, z])
         local[f"{foot}TOE"] = np.column_stack([u + 0.1, lat, z])
     zp = np.full_like(t, pelvis_height + 0.05)
-    for name, du, dl in (
-        ("LASI", 0.1, 0.12),
-        ("RASI", 0.1, -0.12),
-        ("LPSI", -0.1, 0.05),
-        ("RPSI", -0.1, -0.05),
-    ):
+    for name, du, dl in PELVIS_MARKERS:
         local[name] = np.column_stack([x_p + du, np.full_like(t, dl), zp])
     sign = -1.0 if forward.startswith("-") else 1.0
     faxis = "xyz".index(forward.lstrip("+-"))
@@ -200,7 +204,7 @@ def write_c3d(
     """
     import ezc3d
 
-    scale = {"mm": 1000.0, "cm": 100.0, "m": 1.0}[units]
+    scale = UNIT_SCALE[units]
     labels = list(trial.positions)
     pts = np.ones((4, len(labels), trial.n_frames))
     for i, lab in enumerate(labels):
@@ -238,7 +242,7 @@ def write_csv(
     force: bool = False,
 ):
     """Write the markers of ``trial`` as CSV (``flat`` or ``two_row`` Nexus-like layout)."""
-    scale = {"mm": 1000.0, "cm": 100.0, "m": 1.0}[units]
+    scale = UNIT_SCALE[units]
     labels = list(trial.positions)
     n = trial.n_frames
     data = np.column_stack([trial.positions[lab] * scale for lab in labels])

@@ -32,6 +32,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from _c3d_factory import PELVIS_MARKERS
+
 FOOT_LENGTH = 0.2
 
 
@@ -388,12 +390,7 @@ def _build(
             )
     swings.sort(key=lambda s: s.liftoff)
     p, _ = pelvis(time)
-    for name, du, dw in (
-        ("LASI", 0.1, 0.12),
-        ("RASI", 0.1, -0.12),
-        ("LPSI", -0.1, 0.05),
-        ("RPSI", -0.1, -0.05),
-    ):
+    for name, du, dw in PELVIS_MARKERS:
         local[name] = p + np.array([du, dw, 0.05])
     positions = {}
     for name, loc in local.items():

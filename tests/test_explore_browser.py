@@ -56,6 +56,17 @@ def api(server, query):
         return json.loads(r.read())
 
 
+def paused_screenshot(page, ms, path):
+    """Pause the animation at ``ms`` milliseconds and write a full-page screenshot."""
+    page.click("#play")
+    page.fill("#anim-time", str(ms))
+    page.dispatch_event("#anim-time", "input")
+    page.wait_for_timeout(200)
+    page.screenshot(path=str(path), full_page=True)
+    assert path.stat().st_size > 20_000
+    return path
+
+
 def open_page(browser, url):
     page = browser.new_page(viewport={"width": 1440, "height": 1000})
     problems = []
@@ -107,13 +118,7 @@ def test_moving_v0_updates_duration_and_position(server, browser, tmp_path):
     assert count('#chart-torque path[stroke="#9467bd"]') == 1  # torque history
     assert count('#chart-positions path[stroke-width="2"]') == 3  # pelvis, xi, swing foot
     assert count("#chart-baselines circle") == 5  # LIPSL and four baselines
-    page.click("#play")  # pause the animation half-way for the screenshot
-    page.fill("#anim-time", "450")
-    page.dispatch_event("#anim-time", "input")
-    page.wait_for_timeout(200)
-    shot = tmp_path / "explore.png"
-    page.screenshot(path=str(shot), full_page=True)
-    assert shot.stat().st_size > 20_000
+    shot = paused_screenshot(page, 450, tmp_path / "explore.png")  # half-way
     target = os.environ.get("LIPSL_EXPLORE_SCREENSHOT")
     if target:
         shutil.copyfile(shot, target)
@@ -170,12 +175,6 @@ def test_a_diagonal_push_is_shown_in_both_planes(server, browser, tmp_path):
     assert page.inner_text("#command") == (
         "lipsl predict --v0 0.3 --vy0 -0.25 --swing-y0 -0.2 --min-step-width 0.05"
     )
-    page.click("#play")
-    page.fill("#anim-time", "600")
-    page.dispatch_event("#anim-time", "input")
-    page.wait_for_timeout(200)
-    shot = tmp_path / "explore_diagonal.png"
-    page.screenshot(path=str(shot), full_page=True)
-    assert shot.stat().st_size > 20_000
+    paused_screenshot(page, 600, tmp_path / "explore_diagonal.png")
     assert problems == []
     page.close()
