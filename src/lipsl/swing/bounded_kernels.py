@@ -142,10 +142,20 @@ def _inv_norm2(g1, g2, mode, w11, w12, w22, det):
 
 
 @njit
+def _rows(x1, x2, mode):
+    """``(x1, x2)`` with the row not in ``mode`` set to 0 (SIN: position row, COS: velocity)."""
+    return (x1 if mode != COS else 0.0), (x2 if mode != SIN else 0.0)
+
+
+@njit
+def _saturated_cost(u_max, ev):
+    """``Jhat = int_free u^2 + u_max^2 (saturated length)`` from :func:`_evaluate`."""
+    return ev[5] + u_max * u_max * ev[6]
+
+
+@njit
 def _residual(d1, d2, mode, ev):
-    g1 = d1 - ev[0] if mode != COS else 0.0
-    g2 = d2 - ev[1] if mode != SIN else 0.0
-    return g1, g2
+    return _rows(d1 - ev[0], d2 - ev[1], mode)
 
 
 @njit
@@ -277,10 +287,10 @@ def bounded_solve(big, d1, d2, u_max, mode, l1w, l2w, need_bound=True, phi_w=mat
             return INFEASIBLE, math.inf, nan, nan, nan, nan, nan, nan, nan, math.inf, low, phi_w
     warm = math.isfinite(l1w) and math.isfinite(l2w) and math.hypot(l1w, l2w) > u_max
     if warm and not need_bound:  # a converged ascent certifies the endpoint reachable
-        w1, w2 = (l1w, 0.0) if mode == SIN else ((0.0, l2w) if mode == COS else (l1w, l2w))
+        w1, w2 = _rows(l1w, l2w, mode)
         n1, n2, resid, ev = _newton(big, d1, d2, u_max, mode, w1, w2, 20)
         if resid <= RTOL:
-            cost = ev[5] + u_max * u_max * ev[6]
+            cost = _saturated_cost(u_max, ev)
             out = (ev[0], ev[1], ev[2], ev[3], ev[4], u_max, nan, math.atan2(n1, n2))
             return (SATURATED, cost, n1, n2) + out
     u_min, phi = minimum_bound(big, d1, d2, mode)
@@ -294,20 +304,14 @@ def bounded_solve(big, d1, d2, u_max, mode, l1w, l2w, need_bound=True, phi_w=mat
         l1, l2 = l1w, l2w
     elif u_min > 0.9 * u_max:
         l1, l2 = _edge_start(big, u_max, u_min, phi)
-    if mode == SIN:
-        l2 = 0.0
-    elif mode == COS:
-        l1 = 0.0
+    l1, l2 = _rows(l1, l2, mode)
     l1, l2, resid, ev = _newton(big, d1, d2, u_max, mode, l1, l2, 300)
     if resid > RTOL_ACCEPT:
         e1, e2 = _edge_start(big, u_max, u_min, phi)
-        if mode == SIN:
-            e2 = 0.0
-        elif mode == COS:
-            e1 = 0.0
+        e1, e2 = _rows(e1, e2, mode)
         l1, l2, resid, ev = _newton(big, d1, d2, u_max, mode, e1, e2, 300)
     status = SATURATED if resid <= RTOL_ACCEPT else FAILED
-    cost = ev[5] + u_max * u_max * ev[6]
+    cost = _saturated_cost(u_max, ev)
     return status, cost, l1, l2, ev[0], ev[1], ev[2], ev[3], ev[4], u_max, u_min, phi
 
 
@@ -336,8 +340,7 @@ def bounded_derivatives(big, d1, d2, u_max, mode, l1w, l2w):
         hess[:, :] = math.nan
         return status, jhat, grad, hess
     s, c = math.sin(big), math.cos(big)
-    b1 = s if mode != COS else 0.0
-    b2 = c if mode != SIN else 0.0
+    b1, b2 = _rows(s, c, mode)
     z0 = l1 * s + l2 * c
     clip = min(max(z0, -u_max), u_max)
     h = 0.5 * z0 * z0 if abs(z0) <= u_max else u_max * abs(z0) - 0.5 * u_max * u_max
@@ -357,8 +360,7 @@ def bounded_derivatives(big, d1, d2, u_max, mode, l1w, l2w):
     hess[2, 1] = hess[1, 2]
     hess[0, 1] = hess[1, 0] = 2.0 * q1
     hess[0, 2] = hess[2, 0] = 2.0 * q2
-    db1 = c if mode != COS else 0.0
-    db2 = -s if mode != SIN else 0.0
+    db1, db2 = _rows(c, -s, mode)
     hess[0, 0] = -2.0 * clip * (q1 * b1 + q2 * b2 + l1 * db1 + l2 * db2)
     return status, jhat, grad, hess
 
