@@ -40,10 +40,13 @@ from .reachable import (
     COS,
     SIN,
     abs_sin_integral,
+    arc_sign,
     bang_endpoint,
     linear_moments,
     minimum_bound,
     square_moments,
+    switch_point,
+    switch_range,
 )
 
 __all__ = [
@@ -62,8 +65,6 @@ __all__ = [
     "minimum_bound",
 ]
 
-_HALF_PI = 0.5 * math.pi
-
 #: Status codes of :func:`bounded_solve`.
 ZERO, UNSATURATED, SATURATED, BANG, INFEASIBLE, FAILED = 0, 1, 2, 3, 4, 5
 #: Relative endpoint residual (in the norm of the inverse Gramian) of the Newton ascent.
@@ -78,6 +79,25 @@ EDGE_TOL = 1e-15
 
 
 @njit
+def _pieces_of(k, phi, beta, big):
+    """Half period ``k`` (after :func:`switch_point` ``k``) in time to go, within ``[0, Theta]``.
+
+    Returns ``(a, b, a_s, b_s, sign)``: the unsaturated window ``[a, b]`` of half width
+    ``beta`` about the switch, then the saturated arc ``[a_s, b_s]`` and the sign of ``u`` there.
+    """
+    c = switch_point(k, phi)
+    lo, hi = max(c - beta, 0.0), min(c + beta, big)
+    return lo, hi, max(c + beta, 0.0), min(c + math.pi - beta, big), arc_sign(k)
+
+
+@njit
+def _gramian_apply(l1, l2, w11, w12, w22):
+    """``W lam`` and ``lam^T W lam`` for the symmetric ``W = (w11, w12; w12, w22)``."""
+    quad = l1 * l1 * w11 + 2.0 * l1 * l2 * w12 + l2 * l2 * w22
+    return l1 * w11 + l2 * w12, l1 * w12 + l2 * w22, quad
+
+
+@njit
 def _evaluate(l1, l2, u_max, big):
     """Endpoint made, unsaturated Gramian and cost pieces of ``u = clip(lam . b)``.
 
@@ -87,33 +107,27 @@ def _evaluate(l1, l2, u_max, big):
     rad = math.hypot(l1, l2)
     if rad <= u_max:
         w11, w12, w22, _ = gramian(big)
-        quad = l1 * l1 * w11 + 2.0 * l1 * l2 * w12 + l2 * l2 * w22
-        return l1 * w11 + l2 * w12, l1 * w12 + l2 * w22, w11, w12, w22, quad, 0.0, 0.0
+        m1, m2, quad = _gramian_apply(l1, l2, w11, w12, w22)
+        return m1, m2, w11, w12, w22, quad, 0.0, 0.0
     phi = math.atan2(l1, l2)
     beta = math.asin(u_max / rad)
     m1 = m2 = w11 = w12 = w22 = sat = lin = 0.0
-    k0 = int(math.floor((-phi - _HALF_PI) / math.pi)) - 1
-    k1 = int(math.ceil((big - phi - _HALF_PI) / math.pi)) + 1
+    k0, k1 = switch_range(phi, big)
     for k in range(k0, k1 + 1):
-        c = phi + _HALF_PI + k * math.pi
-        a, b = max(c - beta, 0.0), min(c + beta, big)
+        a, b, a_s, b_s, sg = _pieces_of(k, phi, beta, big)
         if b > a:
             ss, sc, cc = square_moments(a, b)
             w11 += ss
             w12 += sc
             w22 += cc
-        a, b = max(c + beta, 0.0), min(c + math.pi - beta, big)
-        if b > a:
-            i_s, i_c = linear_moments(a, b)
-            sg = 1.0 if (k + 1) % 2 == 0 else -1.0
+        if b_s > a_s:
+            i_s, i_c = linear_moments(a_s, b_s)
             m1 += sg * u_max * i_s
             m2 += sg * u_max * i_c
-            sat += b - a
+            sat += b_s - a_s
             lin += sg * (l1 * i_s + l2 * i_c)
-    m1 += l1 * w11 + l2 * w12
-    m2 += l1 * w12 + l2 * w22
-    quad = l1 * l1 * w11 + 2.0 * l1 * l2 * w12 + l2 * l2 * w22
-    return m1, m2, w11, w12, w22, quad, sat, lin
+    f1, f2, quad = _gramian_apply(l1, l2, w11, w12, w22)
+    return m1 + f1, m2 + f2, w11, w12, w22, quad, sat, lin
 
 
 @njit
@@ -128,10 +142,20 @@ def _inv_norm2(g1, g2, mode, w11, w12, w22, det):
 
 
 @njit
+def _rows(x1, x2, mode):
+    """``(x1, x2)`` with the row not in ``mode`` set to 0 (SIN: position row, COS: velocity)."""
+    return (x1 if mode != COS else 0.0), (x2 if mode != SIN else 0.0)
+
+
+@njit
+def _saturated_cost(u_max, ev):
+    """``Jhat = int_free u^2 + u_max^2 (saturated length)`` from :func:`_evaluate`."""
+    return ev[5] + u_max * u_max * ev[6]
+
+
+@njit
 def _residual(d1, d2, mode, ev):
-    g1 = d1 - ev[0] if mode != COS else 0.0
-    g2 = d2 - ev[1] if mode != SIN else 0.0
-    return g1, g2
+    return _rows(d1 - ev[0], d2 - ev[1], mode)
 
 
 @njit
@@ -252,7 +276,7 @@ def bounded_solve(big, d1, d2, u_max, mode, l1w, l2w, need_bound=True, phi_w=mat
     peak = sinusoid_peak(l1, l2, big)
     if peak <= u_max:
         w11, w12, w22, _ = gramian(big)
-        m1, m2 = l1 * w11 + l2 * w12, l1 * w12 + l2 * w22
+        m1, m2, _ = _gramian_apply(l1, l2, w11, w12, w22)
         return UNSATURATED, jhat, l1, l2, m1, m2, w11, w12, w22, peak, nan, math.atan2(l1, l2)
     if mode == BOTH and not need_bound and math.isfinite(phi_w):
         c1, c2 = math.sin(phi_w), math.cos(phi_w)
@@ -263,10 +287,10 @@ def bounded_solve(big, d1, d2, u_max, mode, l1w, l2w, need_bound=True, phi_w=mat
             return INFEASIBLE, math.inf, nan, nan, nan, nan, nan, nan, nan, math.inf, low, phi_w
     warm = math.isfinite(l1w) and math.isfinite(l2w) and math.hypot(l1w, l2w) > u_max
     if warm and not need_bound:  # a converged ascent certifies the endpoint reachable
-        w1, w2 = (l1w, 0.0) if mode == SIN else ((0.0, l2w) if mode == COS else (l1w, l2w))
+        w1, w2 = _rows(l1w, l2w, mode)
         n1, n2, resid, ev = _newton(big, d1, d2, u_max, mode, w1, w2, 20)
         if resid <= RTOL:
-            cost = ev[5] + u_max * u_max * ev[6]
+            cost = _saturated_cost(u_max, ev)
             out = (ev[0], ev[1], ev[2], ev[3], ev[4], u_max, nan, math.atan2(n1, n2))
             return (SATURATED, cost, n1, n2) + out
     u_min, phi = minimum_bound(big, d1, d2, mode)
@@ -280,20 +304,14 @@ def bounded_solve(big, d1, d2, u_max, mode, l1w, l2w, need_bound=True, phi_w=mat
         l1, l2 = l1w, l2w
     elif u_min > 0.9 * u_max:
         l1, l2 = _edge_start(big, u_max, u_min, phi)
-    if mode == SIN:
-        l2 = 0.0
-    elif mode == COS:
-        l1 = 0.0
+    l1, l2 = _rows(l1, l2, mode)
     l1, l2, resid, ev = _newton(big, d1, d2, u_max, mode, l1, l2, 300)
     if resid > RTOL_ACCEPT:
         e1, e2 = _edge_start(big, u_max, u_min, phi)
-        if mode == SIN:
-            e2 = 0.0
-        elif mode == COS:
-            e1 = 0.0
+        e1, e2 = _rows(e1, e2, mode)
         l1, l2, resid, ev = _newton(big, d1, d2, u_max, mode, e1, e2, 300)
     status = SATURATED if resid <= RTOL_ACCEPT else FAILED
-    cost = ev[5] + u_max * u_max * ev[6]
+    cost = _saturated_cost(u_max, ev)
     return status, cost, l1, l2, ev[0], ev[1], ev[2], ev[3], ev[4], u_max, u_min, phi
 
 
@@ -322,8 +340,7 @@ def bounded_derivatives(big, d1, d2, u_max, mode, l1w, l2w):
         hess[:, :] = math.nan
         return status, jhat, grad, hess
     s, c = math.sin(big), math.cos(big)
-    b1 = s if mode != COS else 0.0
-    b2 = c if mode != SIN else 0.0
+    b1, b2 = _rows(s, c, mode)
     z0 = l1 * s + l2 * c
     clip = min(max(z0, -u_max), u_max)
     h = 0.5 * z0 * z0 if abs(z0) <= u_max else u_max * abs(z0) - 0.5 * u_max * u_max
@@ -343,8 +360,7 @@ def bounded_derivatives(big, d1, d2, u_max, mode, l1w, l2w):
     hess[2, 1] = hess[1, 2]
     hess[0, 1] = hess[1, 0] = 2.0 * q1
     hess[0, 2] = hess[2, 0] = 2.0 * q2
-    db1 = c if mode != COS else 0.0
-    db2 = -s if mode != SIN else 0.0
+    db1, db2 = _rows(c, -s, mode)
     hess[0, 0] = -2.0 * clip * (q1 * b1 + q2 * b2 + l1 * db1 + l2 * db2)
     return status, jhat, grad, hess
 
@@ -366,17 +382,13 @@ def fill_pieces(l1, l2, u_max, big, phi, out_a, out_b, out_s):
         phi = math.atan2(l1, l2)
         beta = math.asin(u_max / rad)
     n = 0
-    k0 = int(math.floor((-phi - _HALF_PI) / math.pi)) - 1
-    k1 = int(math.ceil((big - phi - _HALF_PI) / math.pi)) + 1
+    k0, k1 = switch_range(phi, big)
     for k in range(k0, k1 + 1):
-        c = phi + _HALF_PI + k * math.pi
-        a, b = max(c - beta, 0.0), min(c + beta, big)
+        a, b, a_s, b_s, sg = _pieces_of(k, phi, beta, big)
         if b > a:
             out_a[n], out_b[n], out_s[n] = a, b, 0.0
             n += 1
-        a, b = max(c + beta, 0.0), min(c + math.pi - beta, big)
-        if b > a:
-            out_a[n], out_b[n] = a, b
-            out_s[n] = 1.0 if (k + 1) % 2 == 0 else -1.0
+        if b_s > a_s:
+            out_a[n], out_b[n], out_s[n] = a_s, b_s, sg
             n += 1
     return n
