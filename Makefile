@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 OUT    ?= out
 LINTED := $(wildcard src tests examples benchmarks)
 
-.PHONY: demo test lint format bench clean
+.PHONY: demo test lint format bench clean clean-cache
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -40,5 +40,9 @@ format: $(VENV)/.test-installed
 bench: $(VENV)/.test-installed
 	$(BIN)/python benchmarks/run.py
 
-clean:
+## clean-cache: delete numba's compiled kernels (stale after editing compiled code; docs/engine.md)
+clean-cache:
+	find src -path '*__pycache__*' \( -name '*.nbi' -o -name '*.nbc' \) -delete
+
+clean: clean-cache
 	rm -rf $(VENV) $(OUT) build dist src/*.egg-info .pytest_cache .ruff_cache

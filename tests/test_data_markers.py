@@ -132,6 +132,14 @@ def test_csv_without_marker_columns(tmp_path):
         read_csv(path, units="mm")
 
 
+@pytest.mark.parametrize("text", ["TRAJECTORIES\n", "TRAJECTORIES\n100\n"])
+def test_csv_with_a_section_header_and_nothing_under_it(tmp_path, text):
+    path = tmp_path / "section_only.csv"
+    path.write_text(text)
+    with pytest.raises(InputError, match="no marker coordinate columns"):
+        read_csv(path, units="mm")
+
+
 def test_csv_time_must_be_uniform_and_present(tmp_path):
     path = _small_csv(tmp_path, "time,A_x,A_y,A_z", ["0.00,1,2,3", "0.01,1,2,3", "0.05,1,2,3"])
     with pytest.raises(InputError, match="not uniformly sampled"):

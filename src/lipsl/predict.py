@@ -30,7 +30,12 @@ from .prediction import _OBJ, RESULT_FIELDS, Prediction, _is_obj, _unwrap
 from .recovery.extended import solve
 from .recovery.foot_step import solve_foot_single
 from .recovery.multistep_batch import SINGLE_FIELDS, single_multi_step
-from .recovery.options import check_combinations, extension_inputs, lateral_extension_inputs
+from .recovery.options import (
+    check_combinations,
+    extension_inputs,
+    lateral_extension_inputs,
+    resolved_inputs,
+)
 from .step.point_foot import NO_STEP_TOLERANCE, solve_single
 from .step.search import THETA_MAX
 from .swing.solution import FAMILIES, TOUCHDOWN
@@ -198,7 +203,6 @@ def predict(
     capture_offset, capture_offset_y : array_like, optional
         Walking steps (Hof 2005; the DCM offset): the foot lands at ``xi(T) + offset`` per
         plane [m], the duration still chosen by the swing cost. Default 0 (capture).
-
     cop_medial, cop_lateral : array_like, optional
         Finite foot in the frontal plane (:mod:`~lipsl.recovery.capture_region`): CoP reach
         toward the body's midline (the other foot) and away from it [m]; the foot is then a
@@ -237,18 +241,78 @@ def predict(
     check_choice("trajectory", trajectory, FAMILIES)
     check_choice("touchdown_velocity", touchdown_velocity, TOUCHDOWN)
     v0_default = v0 is _V0_DEFAULT
-    sagittal = PlaneState(
-        x0, float(v0) if v0_default else v0, swing_x0, swing_v0, capture_offset, "x"
+    sagittal, lateral, scalar = _plane_groups(
+        (x0, float(v0) if v0_default else v0, swing_x0, swing_v0, capture_offset),
+        (y0, vy0, swing_y0, swing_vy0, capture_offset_y),
     )
-    scalar = is_scalar_group(sagittal)
-    # the default groups are built once (the common single call skips their checks)
-    if y0 is vy0 is swing_y0 is swing_vy0 is capture_offset_y is _ZERO:
-        lateral = _NO_LATERAL
-    else:
-        lateral = PlaneState(y0, vy0, swing_y0, swing_vy0, capture_offset_y, "y")
-        scalar = scalar and is_scalar_group(lateral)
     side = -1.0 if swing_side is _RIGHT else check_side(swing_side)
-    derived: dict[str, str] = {}
+    body, body_height, derived, body_scalar = _body_group(
+        body_height, pelvis_height, body_mass, foot_mass, gravity
+    )
+    bounds, legs, limits_scalar = _limit_groups(
+        (min_duration, max_duration),
+        (max_step_length, min_step_width, max_step_width, max_torque, max_leg_length),
+    )
+    scalar = scalar and body_scalar and limits_scalar
+    check_theta_range(body, bounds, THETA_MAX)
+    ext = extension_inputs(
+        sagittal, v0_default, legs, cop_front, cop_back, max_steps, pull_force,
+        pull_duration, pull_onset, reaction_time,
+    )  # fmt: skip
+    ext.update(lateral_extension_inputs(ext, lateral, cop_medial, cop_lateral, pull_force_y))
+    offsets = any_true(sagittal.offset) or any_true(lateral.offset)
+    three_d = not lateral.zero or legs.lateral or side > 0 or any_true(sagittal.offset)
+    three_d = three_d or "cop_medial" in ext or "pull_force_y" in ext
+    check_combinations(ext, legs, offsets, three_d, max_steps)
+    inputs = resolved_inputs(sagittal, lateral, swing_side, body, bounds, legs, ext, three_d)
+    inputs.update(body_height=body_height, derived=derived)
+    inputs.update({"max_steps": max_steps} if max_steps > 1 else {})
+    inputs.update(trajectory=trajectory, touchdown_velocity=touchdown_velocity)
+    groups = (sagittal, lateral, side, body, bounds, legs)
+    if scalar and legs.max_torque is None:
+        single = _single(groups, ext, three_d, max_steps, trajectory, touchdown_velocity)
+        if single is not None:
+            return Prediction.from_fields(*single, inputs)
+    return _batch(groups, ext, three_d, inputs, trajectory, touchdown_velocity, max_steps)
+
+
+def _single(groups, ext, three_d, max_steps, family, touchdown):
+    """One scalar case without a torque limit: the compiled single-case solvers directly.
+
+    Returns ``(fields, extras)`` of the prediction, or ``None`` for a case the batch path
+    serves (array-valued extension inputs, or an extension with ``max_steps > 1``).
+    """
+    if not ext:
+        f = solve_single(*groups, family, touchdown)
+        extras = {}
+        if max_steps > 1:  # the planner for a case one step cannot capture
+            f, extras = single_multi_step(f, groups, three_d, max_steps, family, touchdown)
+        return dict(zip(SINGLE_FIELDS, f, strict=True)), extras
+    if max_steps == 1 and all(np.ndim(v) == 0 for v in ext.values()):
+        # one finite-foot/pull case: the compiled one-step solver
+        return solve_foot_single(*groups, ext, family, touchdown)
+    return None
+
+
+def _plane_groups(sagittal_values, lateral_values) -> tuple[PlaneState, PlaneState, bool]:
+    """The two planes' lift-off states (validated) and whether both are scalar.
+
+    The default (all-zero) lateral state is the group built once at import.
+    """
+    sagittal = PlaneState(*sagittal_values, "x")
+    scalar = is_scalar_group(sagittal)
+    if all(v is _ZERO for v in lateral_values):
+        return sagittal, _NO_LATERAL, scalar
+    lateral = PlaneState(*lateral_values, "y")
+    return sagittal, lateral, scalar and is_scalar_group(lateral)
+
+
+def _body_group(body_height, pelvis_height, body_mass, foot_mass, gravity):
+    """The body (derived from height and mass where not given) and its notes.
+
+    Returns the body group, the validated ``body_height``, the derivation notes of
+    ``inputs["derived"]`` and whether all are scalar.
+    """
     if (
         pelvis_height is _Z0_DEFAULT
         and body_mass is _MASS_DEFAULT
@@ -256,99 +320,29 @@ def predict(
         and gravity is _BODY_DEFAULTS[3]
         and body_height is None
     ):
-        body = _DEFAULT_BODY
-    else:
-        if body_height is not None:
-            body_height = positive("body_height", body_height)
-        given = (pelvis_height is not _Z0_DEFAULT, body_mass is not _MASS_DEFAULT,
-                 foot_mass is not _FOOT_DEFAULT)  # fmt: skip
-        z0, fm, derived = derive_body(body_height, pelvis_height, body_mass, foot_mass, given)
-        body = BodyOptions(*(float(v) if isinstance(v, _Default) else v
-                             for v in (z0, body_mass, fm, gravity)))  # fmt: skip
-        scalar = scalar and is_scalar_group(body) and np.ndim(body_height) == 0
-    if min_duration is _T_MIN and max_duration is _T_MAX:
+        return _DEFAULT_BODY, None, {}, True
+    if body_height is not None:
+        body_height = positive("body_height", body_height)
+    given = (pelvis_height is not _Z0_DEFAULT, body_mass is not _MASS_DEFAULT,
+             foot_mass is not _FOOT_DEFAULT)  # fmt: skip
+    z0, fm, derived = derive_body(body_height, pelvis_height, body_mass, foot_mass, given)
+    body = BodyOptions(*(float(v) if isinstance(v, _Default) else v
+                         for v in (z0, body_mass, fm, gravity)))  # fmt: skip
+    return body, body_height, derived, is_scalar_group(body) and np.ndim(body_height) == 0
+
+
+def _limit_groups(durations, limits) -> tuple[DurationBounds, LegConstraints, bool]:
+    """The duration interval and the leg's constraints (validated), and whether scalar."""
+    scalar = True
+    if durations[0] is _T_MIN and durations[1] is _T_MAX:
         bounds = _DEFAULT_BOUNDS
     else:
-        bounds = DurationBounds(min_duration, max_duration)
-        scalar = scalar and is_scalar_group(bounds)
-    if max_step_length is min_step_width is max_step_width is max_torque is max_leg_length is None:
-        legs = _NO_LIMITS
-    else:
-        legs = LegConstraints(
-            max_step_length, min_step_width, max_step_width, max_torque, max_leg_length
-        )
-        scalar = scalar and is_scalar_group(legs)
-    check_theta_range(body, bounds, THETA_MAX)
-    ext = extension_inputs(
-        sagittal, v0_default, legs, cop_front, cop_back, max_steps, pull_force,
-        pull_duration, pull_onset, reaction_time,
-    )  # fmt: skip
-    # -- frontal-plane finite foot and lateral pull (foot engineer, issue 14/15) ----------
-    ext.update(lateral_extension_inputs(ext, lateral, cop_medial, cop_lateral, pull_force_y))
-    offsets = any_true(sagittal.offset) or any_true(lateral.offset)
-    three_d = not lateral.zero or legs.lateral or side > 0 or any_true(sagittal.offset)
-    three_d = three_d or "cop_medial" in ext or "pull_force_y" in ext
-    check_combinations(ext, legs, offsets, three_d, max_steps)
-    inputs = _inputs(sagittal, lateral, swing_side, body, bounds, legs, ext, three_d)
-    inputs["body_height"] = body_height
-    inputs["derived"] = derived
-    if max_steps > 1:
-        inputs["max_steps"] = max_steps
-    inputs["trajectory"] = trajectory
-    inputs["touchdown_velocity"] = touchdown_velocity
-    groups = (sagittal, lateral, side, body, bounds, legs)
-    if scalar and not ext and legs.max_torque is None:
-        f = solve_single(
-            sagittal, lateral, side, body, bounds, legs, trajectory, touchdown_velocity
-        )
-        extras = {}
-        if max_steps > 1:  # the planner for a case one step cannot capture
-            f, extras = single_multi_step(
-                f, groups, three_d, max_steps, trajectory, touchdown_velocity
-            )
-        return Prediction.from_fields(dict(zip(SINGLE_FIELDS, f, strict=True)), extras, inputs)
-    if scalar and ext and max_steps == 1 and legs.max_torque is None:
-        if all(np.ndim(v) == 0 for v in ext.values()):
-            # one finite-foot/pull case: the compiled one-step solver directly (foot engineer)
-            fields, extras = solve_foot_single(
-                sagittal, lateral, side, body, bounds, legs, ext, trajectory, touchdown_velocity
-            )
-            return Prediction.from_fields(fields, extras, inputs)
-    return _batch(groups, ext, three_d, inputs, trajectory, touchdown_velocity, max_steps)
-
-
-def _inputs(sagittal, lateral, swing_side, body, bounds, legs, ext, three_d) -> dict[str, Any]:
-    """The resolved inputs of a prediction (floats, or arrays for batch inputs)."""
-    out: dict[str, Any] = {
-        "v0": sagittal.velocity,
-        "x0": sagittal.position,
-        "swing_x0": sagittal.swing_position,
-        "swing_v0": sagittal.swing_velocity,
-        "pelvis_height": body.pelvis_height,
-        "body_mass": body.body_mass,
-        "foot_mass": body.foot_mass,
-        "gravity": body.gravity,
-        "min_duration": bounds.min_duration,
-        "max_duration": bounds.max_duration,
-    }
-    if ext:
-        if "pull_force" in ext:
-            del out["v0"]
-        out.update(ext)
-    out["max_step_length"] = legs.max_step_length
-    out["max_torque"] = legs.max_torque
-    out["max_leg_length"] = legs.max_leg_length
-    if three_d:
-        out.update(zip(lateral.names[:4], lateral.values[:4], strict=True))
-        out["swing_side"] = swing_side
-        out["min_step_width"] = legs.min_step_width
-        out["max_step_width"] = legs.max_step_width
-        out["capture_offset"] = sagittal.offset
-        out["capture_offset_y"] = lateral.offset
-    for k, v in out.items():
-        if isinstance(v, np.ndarray) and v.ndim == 0:
-            out[k] = float(v)
-    return out
+        bounds = DurationBounds(*durations)
+        scalar = is_scalar_group(bounds)
+    if all(v is None for v in limits):
+        return bounds, _NO_LIMITS, scalar
+    legs = LegConstraints(*limits)
+    return bounds, legs, scalar and is_scalar_group(legs)
 
 
 def _batch(groups, ext, three_d, inputs, family, touchdown, max_steps) -> Prediction:

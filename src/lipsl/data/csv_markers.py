@@ -110,7 +110,7 @@ def _find_layout(rows: list[list[str]], source: str) -> tuple[list[str], int, fl
                 if len(filled) == 1 and _is_number(filled[0]):
                     rate = float(filled[0])
             return _columns_two_row(rows[i - 1], rows[i], source), i + 1, rate
-    header = rows[start]
+    header = rows[start] if start < len(rows) else []
     if not any(_COORD.match(_UNIT_SUFFIX.sub("", c)) for c in header):
         raise InputError(
             f"{source}: no marker coordinate columns found (expected <MARKER>_x, _y, _z "

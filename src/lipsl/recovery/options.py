@@ -14,7 +14,12 @@ import numpy as np
 from ..model.options import any_true
 from ..model.validation import InputError, finite, nonnegative, positive
 
-__all__ = ["check_combinations", "extension_inputs", "lateral_extension_inputs"]
+__all__ = [
+    "check_combinations",
+    "extension_inputs",
+    "lateral_extension_inputs",
+    "resolved_inputs",
+]
 
 
 def check_combinations(ext: dict, legs, offsets: bool, three_d: bool, max_steps: int) -> None:
@@ -113,3 +118,43 @@ def extension_inputs(
             "covers single steps: point foot, finite foot, waist pull)"
         )
     return ext
+
+
+def resolved_inputs(
+    sagittal, lateral, swing_side, body, bounds, legs, ext, three_d
+) -> dict[str, Any]:
+    """The resolved inputs of a prediction, ``Prediction.inputs`` (floats, or arrays).
+
+    The option groups are :mod:`lipsl.model.options`'s; ``ext`` holds the extension inputs
+    of :func:`extension_inputs`; ``three_d`` adds the frontal plane's.
+    """
+    out: dict[str, Any] = {
+        "v0": sagittal.velocity,
+        "x0": sagittal.position,
+        "swing_x0": sagittal.swing_position,
+        "swing_v0": sagittal.swing_velocity,
+        "pelvis_height": body.pelvis_height,
+        "body_mass": body.body_mass,
+        "foot_mass": body.foot_mass,
+        "gravity": body.gravity,
+        "min_duration": bounds.min_duration,
+        "max_duration": bounds.max_duration,
+    }
+    if ext:
+        if "pull_force" in ext:
+            del out["v0"]
+        out.update(ext)
+    out["max_step_length"] = legs.max_step_length
+    out["max_torque"] = legs.max_torque
+    out["max_leg_length"] = legs.max_leg_length
+    if three_d:
+        out.update(zip(lateral.names[:4], lateral.values[:4], strict=True))
+        out["swing_side"] = swing_side
+        out["min_step_width"] = legs.min_step_width
+        out["max_step_width"] = legs.max_step_width
+        out["capture_offset"] = sagittal.offset
+        out["capture_offset_y"] = lateral.offset
+    for k, v in out.items():
+        if isinstance(v, np.ndarray) and v.ndim == 0:
+            out[k] = float(v)
+    return out

@@ -30,6 +30,7 @@ from .plan_chain import (
     small_qp,
     step_data,
 )
+from .plan_grid import digits, local_minima
 from .plan_layout import (
     ALPHA,
     FREE,
@@ -268,72 +269,6 @@ def _copy2(src, dst):
 
 
 @njit
-def local_minima(vals, na, n, k_max):
-    """Flat indices of the ``k_max`` best separated discrete local minima of the grid.
-
-    A point is a local minimum when no grid neighbour (all ``3^n - 1``) is lower; of two
-    adjacent minima (a plateau) only the lower one is kept. Best first.
-    """
-    cv = np.full(k_max, math.inf)
-    cf = np.full(k_max, -1, np.int64)
-    ia = np.empty(n, np.int64)
-    ib = np.empty(n, np.int64)
-    cnt = 0
-    for f in range(vals.shape[0]):
-        v = vals[f]
-        if not v < cv[k_max - 1]:
-            continue
-        _digits(f, na, n, ia)
-        if not _is_local_min(vals, na, n, ia, v):
-            continue
-        slot = -1
-        for s in range(cnt):
-            _digits(cf[s], na, n, ib)
-            near = True
-            for k in range(n):
-                if abs(ia[k] - ib[k]) > 1:
-                    near = False
-            if near:
-                slot = s
-        if slot >= 0 and not v < cv[slot]:
-            continue
-        if slot < 0:
-            slot = k_max - 1 if cnt == k_max else cnt
-            cnt = min(cnt + 1, k_max)
-        cv[slot], cf[slot] = v, f
-        while slot > 0 and cv[slot] < cv[slot - 1]:
-            cv[slot], cv[slot - 1] = cv[slot - 1], cv[slot]
-            cf[slot], cf[slot - 1] = cf[slot - 1], cf[slot]
-            slot -= 1
-    return cf[:cnt]
-
-
-@njit
-def _digits(flat, na, n, out):
-    r = flat
-    for k in range(n - 1, -1, -1):
-        out[k] = r % na
-        r //= na
-
-
-@njit
-def _is_local_min(vals, na, n, ia, v):
-    for code in range(3**n):
-        q = code
-        flat = 0
-        inside = True
-        for k in range(n):
-            j = ia[k] + (q % 3) - 1
-            q //= 3
-            if j < 0 or j >= na:
-                inside = False
-            flat = flat * na + j
-        if inside and vals[flat] < v:
-            return False
-    return True
-
-
-@njit
 def plan_case(p, n, out):
     """Optimal ``n``-step plan of one case (layout ``N_IN`` in, ``n_out(n)`` out)."""
     ws = workspace(n)
@@ -355,7 +290,7 @@ def plan_case(p, n, out):
     best = math.inf
     status = 1.0
     for s in range(starts.shape[0]):
-        _digits(starts[s], na, n, ia)
+        digits(starts[s], na, n, ia)
         for k in range(n):
             th[k] = axis[ia[k]]
         v0 = vals[starts[s]]

@@ -2,7 +2,7 @@ r"""The global duration search: one compiled implementation for every cost of ``
 
 :func:`search` finds the global minimum of a cost ``J(Theta)`` over ``[lo, hi]`` for one case.
 It is generic over the cost: the caller passes two compiled functions (a *cost evaluator*,
-protocol in ``docs/theory.md`` and ``ENGINE.md`` section 3),
+protocol in ``docs/theory.md`` and ``docs/engine.md`` section 3),
 
 * ``cost(theta, p, order) -> (j, dj, d2j)``: the cost at ``theta`` and, when ``order`` is
   2, its first two derivatives in ``Theta`` (``order`` 0: only ``j`` is used);
