@@ -301,7 +301,8 @@ def _plane_groups(sagittal_values, lateral_values) -> tuple[PlaneState, PlaneSta
     """
     sagittal = PlaneState(*sagittal_values, "x")
     scalar = is_scalar_group(sagittal)
-    if all(v is _ZERO for v in lateral_values):
+    y0, vy0, swing_y0, swing_vy0, offset_y = lateral_values
+    if y0 is vy0 is swing_y0 is swing_vy0 is offset_y is _ZERO:
         return sagittal, _NO_LATERAL, scalar
     lateral = PlaneState(*lateral_values, "y")
     return sagittal, lateral, scalar and is_scalar_group(lateral)
@@ -326,9 +327,14 @@ def _body_group(body_height, pelvis_height, body_mass, foot_mass, gravity):
     given = (pelvis_height is not _Z0_DEFAULT, body_mass is not _MASS_DEFAULT,
              foot_mass is not _FOOT_DEFAULT)  # fmt: skip
     z0, fm, derived = derive_body(body_height, pelvis_height, body_mass, foot_mass, given)
-    body = BodyOptions(*(float(v) if isinstance(v, _Default) else v
-                         for v in (z0, body_mass, fm, gravity)))  # fmt: skip
-    return body, body_height, derived, is_scalar_group(body) and np.ndim(body_height) == 0
+    body = BodyOptions(
+        float(z0) if type(z0) is _Default else z0,
+        float(body_mass) if type(body_mass) is _Default else body_mass,
+        float(fm) if type(fm) is _Default else fm,
+        gravity,
+    )
+    scalar = is_scalar_group(body) and (body_height is None or np.ndim(body_height) == 0)
+    return body, body_height, derived, scalar
 
 
 def _limit_groups(durations, limits) -> tuple[DurationBounds, LegConstraints, bool]:
@@ -339,7 +345,8 @@ def _limit_groups(durations, limits) -> tuple[DurationBounds, LegConstraints, bo
     else:
         bounds = DurationBounds(*durations)
         scalar = is_scalar_group(bounds)
-    if all(v is None for v in limits):
+    max_step_length, min_step_width, max_step_width, max_torque, max_leg_length = limits
+    if max_step_length is min_step_width is max_step_width is max_torque is max_leg_length is None:
         return bounds, _NO_LIMITS, scalar
     legs = LegConstraints(*limits)
     return bounds, legs, scalar and is_scalar_group(legs)

@@ -44,8 +44,8 @@ def _set(obj, name: str, value) -> None:
 
 def is_scalar_group(group) -> bool:
     """Every field of the group is a Python float, ``None`` or a string (one case)."""
-    for name in group.__dataclass_fields__:
-        if isinstance(getattr(group, name), np.ndarray):
+    for value in group.__dict__.values():
+        if type(value) is not float and isinstance(value, np.ndarray):
             return False
     return True
 
