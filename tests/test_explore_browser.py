@@ -90,6 +90,15 @@ def test_moving_v0_updates_duration_and_position(server, browser, tmp_path):
     wait_shown(page, "")
     assert page.get_attribute("body", "data-state") == "ready"
     assert page.input_value("#num-v0") == "0.4"
+    # every default lies inside its slider's range (standing height 1.75 m once sat on a 1 m end)
+    ranges = page.eval_on_selector_all(
+        'input[type="range"]',
+        "els => els.map(e => [e.id, +e.min, +e.max,"
+        " (document.getElementById(e.id.replace('ctl-', 'num-')) || {}).value])",
+    )
+    for ident, lo, hi, shown in ranges:
+        if shown not in (None, ""):
+            assert lo <= float(shown) <= hi, (ident, lo, hi, shown)
     # move the v0 slider as a user does with the keyboard: 15 steps of 0.01 m/s
     slider = page.locator("#ctl-v0")
     slider.focus()

@@ -20,6 +20,7 @@ const HINTS = {
   cop_lateral: { min: 0, max: 0.1, step: 0.005, initial: 0.04 },
   pull_force_y: { min: -300, max: 300, step: 1, initial: -40, together: ["pull_force", "pull_duration", "reaction_time"] },
   xcom_offset_y: { min: -0.1, max: 0.1, step: 0.001 },
+  body_height: { min: 0.5, max: 2.2, step: 0.01 },
   pelvis_height: { min: 0.3, max: 1.5, step: 0.005 },
   body_mass: { min: 5, max: 150, step: 0.5 },
   foot_mass: { min: 0.1, max: 5, step: 0.005 },
