@@ -154,6 +154,21 @@ def test_link_reproduces_a_case_and_errors_are_shown(server, browser):
     page.close()
 
 
+def test_values_derived_from_height_and_mass_are_shown(server, browser):
+    query = "body_height=1.9&body_mass=90"
+    page, problems = open_page(browser, server.url + "?" + query)
+    wait_shown(page, query)
+    want = api(server, query)["inputs"]
+    assert want["pelvis_height"] == round(0.530 * 1.9, 12)  # Winter 2009, independent of lipsl
+    for key in ("pelvis_height", "foot_mass"):
+        note = page.locator(f"#num-{key}").locator("xpath=ancestor::*[.//div[@class='note']][1]")
+        text = note.locator("div.note").inner_text()
+        assert text.startswith(f"used: {want[key]:g} = "), text
+        assert want["derived"][key] in text
+    assert problems == []
+    page.close()
+
+
 DIAGONAL = "v0=0.3&vy0=-0.25&swing_y0=-0.2&min_step_width=0.05"
 
 

@@ -344,6 +344,7 @@ async function update() {
       note = "baselines: " + e.message;
     }
     if (seq !== state.seq) return;
+    showDerived(curves.prediction.inputs || {});
     if (comparison) comparison.models.lipsl = lipslRow(curves.prediction);
     state.curves = curves; state.comparison = comparison;
     render(curves, comparison, note, Object.keys(predict).filter((k) => !state.compareKeys.has(k)), pulled);
@@ -357,6 +358,19 @@ async function update() {
     document.body.dataset.state = "error";
     document.body.dataset.shownQuery = query;
   }
+}
+
+// A body value derived from the standing height or mass: its box keeps the default, the note
+// under it says what the model used.
+function showDerived(inputs) {
+  for (const [key, rule] of Object.entries(inputs.derived || {})) {
+    const ctl = state.controls[key];
+    if (ctl && ctl.note) ctl.note.textContent = `used: ${fmtNumber(inputs[key])} = ${rule}`;
+  }
+}
+
+function fmtNumber(v) {
+  return typeof v === "number" ? String(Number(v.toPrecision(6))) : String(v);
 }
 
 // ---- rendering -----------------------------------------------------------------------
