@@ -191,13 +191,15 @@ class Prediction:
         if extras.get("steps") is not None:
             extras["steps"] = steps_terms(extras["steps"], inputs["swing_x0"], swing_y0)
         deferred = tuple.__new__(_Deferred, (inputs, fields, extras))  # assessed when first read
-        if _SOLVED.issubset(fields):  # every field given: the instance dictionary directly
-            terms.update(fields)
-            terms.update(_warnings=deferred, inputs=inputs, extras=extras)
-            obj = cls.__new__(cls)
-            object.__setattr__(obj, "__dict__", terms)
-            return obj
-        return cls(inputs=inputs, extras=extras, warnings=deferred, **fields, **terms)
+        get = fields.get
+        return cls(  # positional: the constructor, without building a keyword dictionary
+            fields["step_duration"], fields["step_position"], terms["step_length"],
+            terms["swing_displacement"], fields["cost"], fields["peak_torque"],
+            fields["capture_point_at_touchdown"], fields["feasible"], fields["step_needed"],
+            fields["active_constraints"], fields["reason"], inputs, extras,
+            get("step_position_y"), get("capture_point_at_touchdown_y"), get("cost_x"),
+            get("cost_y"), deferred, terms["step_width"], terms["swing_displacement_y"],
+        )  # fmt: skip
 
     @property
     def warnings(self) -> Any:
@@ -321,10 +323,6 @@ _OBJ = ("active_constraints", "reason", "warnings")
 #: The per-plane result fields (in the JSON when lateral inputs or offsets are given).
 PLANE_FIELDS = ("step_position_y", "step_width", "swing_displacement_y",
                 "capture_point_at_touchdown_y", "cost_x", "cost_y")  # fmt: skip
-#: The fields a solver gives (:meth:`Prediction.from_fields` adds the others).
-_SOLVED = frozenset(RESULT_FIELDS + PLANE_FIELDS) - {
-    "step_length", "swing_displacement", "warnings", "step_width", "swing_displacement_y"
-}  # fmt: skip
 
 
 def _unwrap(name: str, value):
