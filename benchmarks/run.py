@@ -31,6 +31,7 @@ import math
 import os
 import platform
 import resource
+import statistics
 import subprocess
 import sys
 import time
@@ -82,6 +83,26 @@ def compile_and_startup() -> str:
     return (
         f"fresh process, import lipsl + lipsl.predict(0.4): {times[0]:.2f} s with an empty "
         f"compile cache (one-time compile), then {times[1]:.2f} s and {times[2]:.2f} s"
+    )
+
+
+def cli_startup(runs: int = 7) -> str:
+    """Wall and CPU time of ``lipsl predict --v0 0.4`` as a whole process (warm cache)."""
+    exe = os.path.join(os.path.dirname(sys.executable), "lipsl")
+    if not os.path.exists(exe):
+        return "lipsl predict --v0 0.4 as a process: no lipsl script beside this Python"
+    subprocess.run([exe, "predict", "--v0", "0.4"], capture_output=True, check=True)  # warm
+    walls, cpus = [], []
+    for _ in range(runs):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t = time.perf_counter()
+        subprocess.run([exe, "predict", "--v0", "0.4"], capture_output=True, check=True)
+        walls.append(time.perf_counter() - t)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+    return (
+        f"lipsl predict --v0 0.4 as a process (warm cache): median {statistics.median(walls):.2f}"
+        f" s wall, {statistics.median(cpus):.2f} s CPU over {runs} runs"
     )
 
 
@@ -453,6 +474,7 @@ def main(argv=None) -> int:
         print(line)
     if not a.no_compile:
         print(compile_and_startup())
+        print(cli_startup())
     torque_limit_rows(a.torque, max(a.scalar // 100, 20), a.repeat)
     return 0
 
