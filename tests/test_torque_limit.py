@@ -243,3 +243,18 @@ def test_batch_is_thread_independent(monkeypatch):
     two = lipsl.predict(**cols, max_torque=tau)
     for name in ("step_duration", "cost", "peak_torque"):
         np.testing.assert_array_equal(getattr(one, name), getattr(two, name))
+
+
+@pytest.mark.parametrize("v0", [0.4, 0.5, -0.45])
+def test_only_the_binding_constraints_are_named(v0):
+    # without max_leg_length it never binds (it once did: an infinite window compared equal)
+    p = lipsl.predict(v0, max_torque=10.0)
+    assert p.feasible and p.active_constraints == ("max_torque",)
+    w = np.sqrt(9.81 / 0.9275)
+    for leg in (1.05, 1.2):
+        p = lipsl.predict(v0, max_torque=10.0, max_leg_length=leg)
+        t = p.step_duration
+        pelvis = v0 / w * np.sinh(w * t)  # LIPM from x0 = 0 (seed Eq. 8)
+        reach = np.hypot(0.9275, p.step_position - pelvis)  # hip to landing point at touchdown
+        assert reach <= leg * (1 + 1e-9)
+        assert ("max_leg_length" in p.active_constraints) == (reach > leg * (1 - 1e-6))

@@ -228,12 +228,12 @@ def _bound_bits(case: dict, theta: float, w: float) -> int:
     xi = abs(case["x0"] + case["v0"] / w)
     lmax = case.get("max_step_length", math.inf)
     t_len = math.log(lmax / xi) if math.isfinite(lmax) else math.inf
-    leg_lo, leg_hi = _leg_bounds(case, w)
-    if abs(theta - leg_lo) <= ACTIVE_RTOL * max(abs(leg_lo), 1e-300):
+    leg_lo, leg_hi = _leg_bounds(case, w)  # (-inf, inf) without max_leg_length: never binds
+    if math.isfinite(leg_lo) and abs(theta - leg_lo) <= ACTIVE_RTOL * max(abs(leg_lo), 1e-300):
         bits |= BIT["max_leg_length"]
     if math.isfinite(t_len) and abs(theta - t_len) <= ACTIVE_RTOL * max(abs(t_len), 1e-300):
         bits |= BIT["max_step_length"]
-    elif abs(theta - leg_hi) <= ACTIVE_RTOL * max(abs(leg_hi), 1e-300):
+    elif math.isfinite(leg_hi) and abs(theta - leg_hi) <= ACTIVE_RTOL * max(abs(leg_hi), 1e-300):
         bits |= BIT["max_leg_length"]
     elif abs(theta - w * case["max_duration"]) <= ACTIVE_RTOL * w * case["max_duration"]:
         bits |= BIT["max_duration"]
