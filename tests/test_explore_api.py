@@ -157,7 +157,7 @@ BAD = [
     ({"max_steps": "two"}, ["--max-steps", "two"]),
     ({"nope": "1"}, ["--nope", "1"]),
     ({"pull_force": "80"}, ["--pull-force", "80"]),
-    ({"max_torque": "20", "max_steps": "2"}, ["--max-torque", "20", "--max-steps", "2"]),
+    ({"max_torque": "20", "max_steps": "3"}, ["--max-torque", "20", "--max-steps", "3"]),
 ]
 
 

@@ -162,7 +162,7 @@ def test_batch_mixes_one_and_two_step_answers():
     [
         ({"max_steps": 0}, "max_steps"),
         ({"max_steps": 2.5}, "max_steps"),
-        ({"max_steps": 2, "max_torque": 20.0}, "max_torque"),
+        ({"max_steps": 3, "max_torque": 20.0}, "max_torque"),  # two steps are planned
     ],
 )
 def test_bad_multistep_input_names_the_parameter(kwargs, name):

@@ -173,9 +173,10 @@ def test_pull_and_torque_batch_equals_single():
             np.testing.assert_allclose(getattr(b, name)[i], getattr(s, name), rtol=1e-12)
 
 
-def test_torque_with_two_steps_still_refused():
-    with pytest.raises(InputError, match="max_steps"):
-        lipsl.predict(1.0, max_torque=9.0, max_steps=2, max_step_length=0.45)
+def test_torque_with_more_than_two_steps_still_refused():
+    # two steps under max_torque are planned (tests/test_torque_plan.py); three are not
+    with pytest.raises(InputError, match="max_steps > 2"):
+        lipsl.predict(1.0, max_torque=9.0, max_steps=3, max_step_length=0.45)
 
 
 def test_finite_foot_torque_batch_equals_single():

@@ -17,6 +17,7 @@ from ..model.validation import InputError
 from . import plan_layout as L
 from .multistep import case_row, lateral_inputs, plan_rows, plan_steps
 from .step_plan import ACTIVE_TUPLES, StepPlan, active_codes, decode, infeasible, row_info
+from .torque_plan_search import torque_two_step
 
 __all__ = ["fewest_step_plans", "point_foot_multi_step", "single_multi_step"]
 
@@ -88,6 +89,9 @@ def point_foot_multi_step(a, out, family, touchdown, max_steps) -> dict:
     for idx in np.ndindex(shape):
         ok = bool(out["feasible"][idx]) and bool(out["step_needed"][idx])
         steps[idx] = [{k: float(out[k][idx]) for k in keys}] if ok else []
+    if "max_torque" in a and cases:  # the torque-limited plan (sagittal, two steps)
+        _torque_plans(a, out, cases, family, touchdown, n_steps, steps)
+        return {"n_steps": n_steps, "steps": steps}
     if family == "optimal" and len(cases) > SMALL:
         flat = np.flatnonzero(np.atleast_1d(need).reshape(-1))
         _optimal_plans(a, out, flat, three, touchdown, max_steps, n_steps, steps)
@@ -102,6 +106,22 @@ def point_foot_multi_step(a, out, family, touchdown, max_steps) -> dict:
             out[k][idx] = v
         n_steps[idx], steps[idx] = plan.n_steps, plan.steps()
     return {"n_steps": n_steps, "steps": steps}
+
+
+def _torque_plans(a, out, cases, family, touchdown, n_steps, steps) -> None:
+    """Point feet under ``max_torque``: the two-step plan within the bound (in place)."""
+    if family != "optimal":
+        raise InputError(
+            "max_torque with max_steps > 1 needs trajectory='optimal' (the torque-bounded swing)"
+        )
+    for idx in cases:
+        plan = torque_two_step(_case(a, idx, False), float(a["max_torque"][idx]), touchdown)
+        if not plan.feasible:
+            out["reason"][idx] = f"{plan.reason}; one step: {out['reason'][idx]}"
+            continue
+        for k, v in _plan_fields(plan, False, "cost_x" in out).items():
+            out[k][idx] = v
+        n_steps[idx], steps[idx] = plan.n_steps, plan.steps()
 
 
 def _plan_fields(plan: StepPlan, three: bool, planes: bool) -> dict:

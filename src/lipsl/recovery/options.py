@@ -40,6 +40,12 @@ def check_combinations(ext: dict, legs, offsets: bool, three_d: bool, max_steps:
             "pull_force_y) work for one step without max_torque: not with max_steps > 1 or "
             "max_torque"
         )
+    if three_d and max_steps > 1 and legs.max_torque is not None:
+        raise InputError(
+            "max_torque with max_steps > 1 plans the sagittal plane only: not with the "
+            "frontal-plane inputs (y0, vy0, swing_y0, swing_vy0, swing_side, min_step_width, "
+            "max_step_width)"
+        )
     if three_d and max_steps > 1 and offsets:
         raise InputError("capture_offset/capture_offset_y cannot be combined with max_steps > 1")
     if legs.max_leg_length is not None and (ext or max_steps > 1 or offsets):
@@ -112,10 +118,11 @@ def extension_inputs(
                 "v0, x0 and swing_v0 must not be given with pull_force: the body stands at rest "
                 "over the stance foot and the lift-off state follows from the pull"
             )
-    if legs.max_torque is not None and max_steps > 1:
+    if legs.max_torque is not None and max_steps > 1 and (ext or max_steps > 2):
         raise InputError(
-            "max_torque cannot be combined with max_steps > 1 (the torque-limited search "
-            "covers single steps: point foot, finite foot, waist pull)"
+            "max_torque cannot be combined with max_steps > 2, nor with max_steps > 1 and "
+            "cop_front/cop_back or pull_force (the torque-limited plan covers up to two "
+            "point-foot steps)"
         )
     return ext
 
