@@ -54,6 +54,9 @@ N_RES = 10
 Z_RTOL = 1e-15
 #: Newton steps below this (relative) end the iteration.
 NEWTON_RTOL = 1e-13
+#: An interval of ``z`` empty by at most this (relative) is rounding where both step
+#: lengths bind at once: its midpoint serves.
+EMPTY_TOL = 1e-14
 
 
 @njit
@@ -154,6 +157,8 @@ def _interval(ths, con, dev, lmax, u_max):
         a, b = _cut(a, b, con[k, 0], con[k, 1], lmax)
         if u_max > 0.0:
             a, b = _cut(a, b, dev[2 * k, 0], dev[2 * k, 1], u_max * abs_sin_integral(ths[k]))
+    if b < a <= b + EMPTY_TOL * (1.0 + abs(a)):  # empty by rounding (both step lengths bind)
+        a = b = 0.5 * (a + b)
     return a, b
 
 
@@ -245,17 +250,17 @@ def _bracket(ths, dev, a, b, u_max, mode, warm, ev, r):
 
 
 @njit
-def plan_grid(p, u_max, grid, vals):
-    """``vals[i, j]``: the best cost ``F*`` at durations ``(grid[i], grid[j])`` [m^2].
+def plan_grid(p, u_max, t1, t2, vals):
+    """``vals[i, j]``: the best cost ``F*`` at durations ``(t1[i], t2[i, j])`` [m^2].
 
     ``inf`` where no plan exists; returns 2 if a bounded swing failed, else 0.
     """
     ws = plan_workspace()
     out = np.zeros(N_RES)
     flag = 0
-    for i in range(grid.size):
-        for j in range(grid.size):
-            plan_at(p, grid[i], grid[j], u_max, ws, out)
+    for i in range(t2.shape[0]):
+        for j in range(t2.shape[1]):
+            plan_at(p, t1[i], t2[i, j], u_max, ws, out)
             vals[i, j] = out[1] if out[0] == 1.0 else math.inf
             if out[0] == 2.0:
                 flag = 2
@@ -307,9 +312,9 @@ def least_bound(p, th1, th2, u_cap, ws):
 
 
 @njit
-def bound_grid(p, u_cap, grid, vals):
-    """``vals[i, j]`` = :func:`least_bound` at ``(grid[i], grid[j])``."""
+def bound_grid(p, u_cap, t1, t2, vals):
+    """``vals[i, j]`` = :func:`least_bound` at ``(t1[i], t2[i, j])``."""
     ws = plan_workspace()
-    for i in range(grid.size):
-        for j in range(grid.size):
-            vals[i, j] = least_bound(p, grid[i], grid[j], u_cap, ws)
+    for i in range(t2.shape[0]):
+        for j in range(t2.shape[1]):
+            vals[i, j] = least_bound(p, t1[i], t2[i, j], u_cap, ws)

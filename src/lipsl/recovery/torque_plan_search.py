@@ -1,15 +1,23 @@
 """The torque-limited two-step plan: global search over the two durations (sagittal).
 
-The reduced cost ``F*(Theta_1, Theta_2)`` (the best first landing at fixed durations, exact:
-:func:`lipsl.recovery.torque_plan.plan_at`) is tabulated on a grid over
-``[omega0 T_min, omega0 T_max]^2`` (spacing :data:`GRID`); the best separated discrete local
-minima (:data:`N_STARTS`, grid points next to the region without a plan included) start a
-bounded Nelder-Mead search (SciPy), which copes with ``F* = +inf`` where no landing serves
-and with optima on the curve where both step lengths bind. No grid point with a plan: no
-plan (as the planner without the bound; a window of durations narrower than the grid is
-missed). The answer is the plan at the best refined durations, as an output row of the
-planner (:func:`lipsl.recovery.plan_layout.n_out`), decoded by
-:func:`lipsl.recovery.step_plan.decode`.
+The step lengths allow a landing ``p_1`` at durations ``(Theta_1, Theta_2)`` exactly when
+the capture point at the first touchdown, ``xi_1 = xi_0 e^{Theta_1}``, lies within
+``l_max e^{-Theta_2}`` of ``[-l_max, l_max]``: for each ``Theta_1`` up to
+``Theta_1^max = ln(l_max (1 + e^{-Theta_lo}) / |xi_0|)`` the durations ``Theta_2`` up to
+``Theta_2^max(Theta_1) = ln(l_max / (|xi_1| - l_max))`` (closed forms; no limit: the
+duration bounds). The search runs in the unit square ``(r, s)``, ``Theta_1 = lo + r
+(Theta_1^max - lo)``, ``Theta_2 = lo + s (Theta_2^max(Theta_1) - lo)``, so the curve where
+both step lengths bind, where optima often lie, is the side ``s = 1``. The reduced cost
+``F*`` (the best first landing at fixed durations, exact:
+:func:`lipsl.recovery.torque_plan.plan_at`) is tabulated on a grid of the square (as many
+points a side as a spacing :data:`GRID` of the durations gives); the best separated discrete
+local minima (:data:`N_STARTS`, points next to the region without a plan included) start a
+bounded Nelder-Mead search (SciPy), which copes with ``F* = +inf`` where a swing cannot
+reach and with optima on the sides. No grid point with a plan: the least bound that admits
+one is tabulated and minimised the same way (a window narrower than the grid); below the
+bound, a plan from there, else none, with that least bound. The answer is the plan at the
+best refined durations, as an output row of the planner
+(:func:`lipsl.recovery.plan_layout.n_out`), decoded by :func:`lipsl.recovery.step_plan.decode`.
 """
 
 from __future__ import annotations
@@ -27,12 +35,46 @@ from .torque_plan import N_RES, bound_grid, least_bound, plan_at, plan_grid, pla
 
 __all__ = ["GRID", "N_STARTS", "torque_plan_row", "torque_two_step"]
 
-#: Grid spacing in ``omega0 T`` of each duration.
+#: Grid spacing in ``omega0 T`` of each duration (the grid's size).
 GRID = 0.1
 #: Discrete local minima refined.
 N_STARTS = 3
-#: Nelder-Mead tolerances: durations (absolute, ``omega0 T``) and cost (relative).
-XATOL, FRTOL = 1e-10, 1e-14
+#: Nelder-Mead tolerances: ``(r, s)`` (absolute) and cost (relative).
+XATOL, FRTOL = 1e-11, 1e-14
+#: Nelder-Mead's evaluations at most, per start.
+MAX_EVALS = 2000
+
+
+class _Square:
+    """The map of the unit square ``(r, s)`` onto the durations the step lengths allow."""
+
+    def __init__(self, row):
+        self.lo, self.hi = float(row[L.LO]), float(row[L.HI])
+        self.lmax = float(row[L.LMAX])
+        self.xi0 = abs(float(row[L.STATE] + row[L.STATE + 1]))
+        self.t1max = self.hi
+        if math.isfinite(self.lmax) and self.xi0 > 0.0:
+            self.t1max = min(self.hi, math.log(self.lmax * (1 + math.exp(-self.lo)) / self.xi0))
+
+    def durations(self, r, s):
+        """``(Theta_1, Theta_2)`` of ``(r, s)``."""
+        t1 = self.lo + r * (self.t1max - self.lo)
+        t2max = self.hi
+        gap = self.xi0 * math.exp(t1) - self.lmax
+        if math.isfinite(self.lmax) and gap > 0.0:
+            t2max = min(self.hi, math.log(self.lmax / gap))
+        return t1, self.lo + s * (max(t2max, self.lo) - self.lo)
+
+    def grid(self):
+        """Grid of the square: ``Theta_1`` (n,) and ``Theta_2`` (n, n) [-]."""
+        n = max(2, int(math.ceil((self.hi - self.lo) / GRID - 1e-9)) + 1)
+        u = np.linspace(0.0, 1.0, n)
+        t2 = np.empty((n, n))
+        t1 = np.empty(n)
+        for i, r in enumerate(u):
+            for j, s in enumerate(u):
+                t1[i], t2[i, j] = self.durations(r, s)
+        return u, t1, t2
 
 
 def _starts(vals: np.ndarray) -> list[tuple[int, int]]:
@@ -55,92 +97,55 @@ def _starts(vals: np.ndarray) -> list[tuple[int, int]]:
     return chosen
 
 
-def _refine(cost, start, lo, hi, scale, size=0.5 * GRID, xatol=XATOL):
+def _refine(cost, start, scale, size, xatol=XATOL):
     """Bounded Nelder-Mead from ``start`` (simplex of ``size``); the best point and cost."""
     from scipy.optimize import minimize  # imported here: it would slow every CLI start
 
     simplex = [np.array(start, float)]
     for k in range(2):
         v = np.array(start, float)
-        v[k] += size if v[k] + size <= hi else -size
+        v[k] += size if v[k] + size <= 1.0 else -size
         simplex.append(v)
     res = minimize(
         cost,
         np.asarray(start, float),
         method="Nelder-Mead",
-        bounds=[(lo, hi), (lo, hi)],
+        bounds=[(0.0, 1.0), (0.0, 1.0)],
         options={
             "initial_simplex": np.array(simplex),
             "xatol": xatol,
             "fatol": FRTOL * scale,
-            "maxiter": 4000,
-            "maxfev": 8000,
+            "maxiter": MAX_EVALS,
+            "maxfev": MAX_EVALS,
         },
     )
-    return np.clip(res.x, lo, hi), float(res.fun)
+    return np.clip(res.x, 0.0, 1.0), float(res.fun)
 
 
-def _on_curve(width, t1, lo, hi):
-    """``Theta_2`` where the interval of landings collapses at ``Theta_1 = t1`` (or NaN)."""
-    from scipy.optimize import brentq
-
-    w_lo, w_hi = width(t1, lo), width(t1, hi)
-    if not (w_lo >= 0.0) != (w_hi >= 0.0):
-        return math.nan
-    t2 = brentq(lambda t: width(t1, t), lo, hi, xtol=1e-15, rtol=1e-15)
-    step = (1e-15 * (1.0 + t2)) * (1.0 if w_hi >= 0.0 else -1.0)
-    for _ in range(60):  # onto the side with landings: every step length within its bound
-        if width(t1, t2) >= 0.0:
-            return t2
-        t2 += step
-        step *= 2.0
-    return math.nan
-
-
-def _along_curve(cost, width, th, lo, hi):
-    """The best point near ``th`` on the curve where both step lengths bind.
-
-    Brent in ``Theta_1`` with ``Theta_2`` on the curve; ``th`` itself if none is found.
-    """
-    from scipy.optimize import minimize_scalar
-
-    def on_curve(t1):
-        t2 = _on_curve(width, float(t1), lo, hi)
-        return np.array([t1, t2])
-
-    def f(t1):
-        pt = on_curve(t1)
-        c = cost(pt) if math.isfinite(pt[1]) else math.inf
-        return c if math.isfinite(c) else 1e300
-
-    a, b = max(lo, th[0] - GRID), min(hi, th[0] + GRID)
-    r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-12})
-    best = min((float(r.x), a, b), key=f)
-    return on_curve(best) if f(best) < 1e300 else th
-
-
-def _feasible_point(row, u_max, grid):
+def _feasible_point(row, u_max, sq):
     """No grid point has a plan: look for a window narrower than the grid.
 
-    The least bound at each duration pair (:func:`least_bound`, the maximum of the two
-    swings' minimum bounds minimised over the landing) is tabulated and minimised by
-    Nelder-Mead from its discrete local minima below ``2 u_max``. Returns a duration pair
-    with a plan (or ``None``) and the least bound found [m].
+    The least bound at each grid point (:func:`least_bound`, the maximum of the two swings'
+    minimum bounds minimised over the landing) is tabulated and minimised by Nelder-Mead
+    from its discrete local minima below ``2 u_max``. Returns a point ``(r, s)`` with a plan
+    (or ``None``) and the least bound found [m].
     """
-    vals = np.empty((grid.size, grid.size))
-    bound_grid(row, 2.0 * u_max, grid, vals)
+    u, t1, t2 = sq.grid()
+    vals = np.empty(t2.shape)
+    bound_grid(row, 2.0 * u_max, t1, t2, vals)
     vals[vals > 2.0 * u_max] = np.inf
     ws = plan_workspace()
-    least = float(np.min(vals)) if vals.size else math.inf
-    lo, hi = float(grid[0]), float(grid[-1])
+    least = float(np.min(vals))
+
+    def gauge(rs):
+        t = sq.durations(float(rs[0]), float(rs[1]))
+        return least_bound(row, t[0], t[1], 2.0 * u_max, ws) / u_max
+
     for i, j in _starts(vals):
-        th, g = _refine(
-            lambda t: least_bound(row, float(t[0]), float(t[1]), 2.0 * u_max, ws) / u_max,
-            (grid[i], grid[j]), lo, hi, 1e4, xatol=1e-7,
-        )  # fmt: skip
+        rs, g = _refine(gauge, (u[i], u[j]), 1e4, 0.5 * u[1], xatol=1e-9)
         least = min(least, g * u_max)
         if g < 1.0 - 1e-9:
-            return th, least
+            return rs, least
     return None, least
 
 
@@ -163,42 +168,33 @@ def torque_plan_row(row: np.ndarray, u_max: float):
         Without a plan, the least bound found that would admit one [m] (``inf``: none below
         twice ``u_max``); NaN with a plan.
     """
-    lo, hi, lmax = float(row[L.LO]), float(row[L.HI]), float(row[L.LMAX])
-    n = max(2, int(math.ceil((hi - lo) / GRID - 1e-9)) + 1)
-    grid = np.linspace(lo, hi, n) if hi > lo else np.array([lo, lo])
-    vals = np.empty((grid.size, grid.size))
-    if plan_grid(row, u_max, grid, vals) == 2:
+    sq = _Square(row)
+    u, t1, t2 = sq.grid()
+    vals = np.empty(t2.shape)
+    if plan_grid(row, u_max, t1, t2, vals) == 2:
         raise RuntimeError("torque-limited plan: a bounded swing did not converge")
     out = np.full(L.n_out(2), math.nan)
     out[0] = 0.0
-    starts = [((grid[i], grid[j]), vals[i, j], 0.5 * GRID) for i, j in _starts(vals)]
+    starts = [((u[i], u[j]), vals[i, j], 0.5 * u[1]) for i, j in _starts(vals)]
     if not starts:
-        th, least = _feasible_point(row, u_max, grid)
-        if th is None:
+        rs, least = _feasible_point(row, u_max, sq)
+        if rs is None:
             return out, least
-        starts = [(tuple(th), 1.0, 1e-3)]
+        starts = [(tuple(rs), 1.0, 1e-3)]
     ws, res = plan_workspace(), np.zeros(N_RES)
 
-    def cost(th):
-        plan_at(row, float(th[0]), float(th[1]), u_max, ws, res)
+    def cost(rs):
+        th = sq.durations(float(rs[0]), float(rs[1]))
+        plan_at(row, th[0], th[1], u_max, ws, res)
         return res[1] if res[0] == 1.0 else math.inf
-
-    def width(t1, t2):
-        plan_at(row, t1, t2, u_max, ws, res)
-        return res[9] - res[8]
 
     best_th, best = None, math.inf
     for start, scale, size in starts:
-        th, f = _refine(cost, start, lo, hi, scale, size)
-        cands = [th]
-        if math.isfinite(lmax):  # where both step lengths bind: along their curve, then NM
-            on = _along_curve(cost, width, th, lo, hi)
-            cands += [on, _refine(cost, on, lo, hi, f, 1e-3)[0]]
-        for th in cands:
-            f = cost(th)
-            if f < best or (f <= best * (1 + 1e-11) and sum(th) < sum(best_th)):
-                best_th, best = th, f
-    plan_at(row, float(best_th[0]), float(best_th[1]), u_max, ws, res)
+        rs, _ = _refine(cost, start, scale, size)
+        f, th = cost(rs), sq.durations(float(rs[0]), float(rs[1]))
+        if f < best or (f <= best * (1 + 1e-11) and sum(th) < sum(best_th)):
+            best_th, best = th, f
+    plan_at(row, best_th[0], best_th[1], u_max, ws, res)
     out[:4] = (1.0, res[1], res[1], 0.0)
     for k in range(2):
         pos = res[2] if k == 0 else res[7]
