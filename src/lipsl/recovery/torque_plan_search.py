@@ -54,7 +54,8 @@ class _Square:
         self.xi0 = abs(float(row[L.STATE] + row[L.STATE + 1]))
         self.t1max = self.hi
         if math.isfinite(self.lmax) and self.xi0 > 0.0:
-            self.t1max = min(self.hi, math.log(self.lmax * (1 + math.exp(-self.lo)) / self.xi0))
+            reach = math.log(self.lmax * (1 + math.exp(-self.lo)) / self.xi0)
+            self.t1max = max(self.lo, min(self.hi, reach))  # below lo: no plan (inf costs)
 
     def durations(self, r, s):
         """``(Theta_1, Theta_2)`` of ``(r, s)``."""
