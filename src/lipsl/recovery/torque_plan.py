@@ -55,7 +55,7 @@ Z_RTOL = 1e-15
 #: Newton steps below this (relative) end the iteration.
 NEWTON_RTOL = 1e-13
 #: An interval of ``z`` empty by at most this (relative) is rounding where both step
-#: lengths bind at once: its midpoint serves.
+#: lengths bind at once: its midpoint serves (within the first step's bound).
 EMPTY_TOL = 1e-14
 
 
@@ -158,7 +158,7 @@ def _interval(ths, con, dev, lmax, u_max):
         if u_max > 0.0:
             a, b = _cut(a, b, dev[2 * k, 0], dev[2 * k, 1], u_max * abs_sin_integral(ths[k]))
     if b < a <= b + EMPTY_TOL * (1.0 + abs(a)):  # empty by rounding (both step lengths bind)
-        a = b = 0.5 * (a + b)
+        a = b = min(max(0.5 * (a + b), -lmax), lmax)  # the first step length exactly
     return a, b
 
 
