@@ -154,9 +154,11 @@ def predict(
     max_step_length : array_like, optional
         Maximum ``|x_land|`` from the stance foot [m] (the forward component); default none.
     max_torque : array_like, optional
-        Bound on ``|tau(t)|`` [N m]; the cost is then the true constrained minimum. Not
-        combinable with ``cop_front``/``cop_back``, ``max_steps > 1`` or a pull still acting
-        after lift-off.
+        Bound on ``|tau(t)|`` [N m] (each plane's torque in 3D); the cost is then the true
+        constrained minimum. Combines with a finite foot and a waist pull (one step), and
+        with ``max_steps=2`` for sagittal point feet; refused with ``max_steps > 2``, with
+        the frontal plane and ``max_steps > 1``, and with a finite foot or a pull and
+        ``max_steps > 1``.
     max_leg_length : array_like, optional
         The swing leg must reach the landing point [m]: at touchdown the distance from the
         pelvis (height ``z0`` over ``x_p(T)``, ``y_p(T)``) to the landing point is at most
