@@ -26,7 +26,6 @@ import numpy as np
 
 from ..model.compiled import njit, run_blocks
 from ..model.perturbation import effective_capture_point_hat
-from ..step.capture_cost import capture_table
 from ..step.core import ACTIVE_RTOL, BIT
 from ..step.search import THETA_MAX, better, search
 from ..swing import polynomial as P
@@ -202,7 +201,8 @@ def _infeasible_bits(p, status):
 def solve_step(p, th_min, th_max, out, tab, work):
     """Solve one case: ``p`` (length ``N_CASE``), duration bounds in Theta, row ``out``.
 
-    ``tab``: :func:`lipsl.step.capture_cost.capture_table`; ``work``: scratch of the grid.
+    ``tab``: :func:`lipsl.recovery.region_cost.region_table` (or ``capture_table``, slower
+    with a pull); ``work``: scratch of the grid.
     """
     lateral = p[R._LAT] != 0.0
     xe_x, lo_x, hi_x = _window(p, 0, th_min, th_max)
@@ -262,7 +262,7 @@ def solve_steps(cases: np.ndarray, th_min: np.ndarray, th_max: np.ndarray) -> np
     """
     n = cases.shape[0]
     out = np.empty((n, N_OUT))
-    tab = capture_table()
+    tab = R.region_table()
     run_blocks(lambda a, b: _solve_range(cases, th_min, th_max, out, a, b, tab), n)
     return out
 

@@ -32,13 +32,17 @@ parameters travel as one float array (layout :data:`PARAMS`).
 from __future__ import annotations
 
 import math
+import threading
+
+import numpy as np
 
 from ..model.compiled import njit
 from ..model.perturbation import effective_capture_point_hat, forced_pelvis_hat
-from ..step.capture_cost import capture_row
+from ..step.capture_cost import POLY_ROW, ROW, capture_row, capture_table
 from ..step.search import FD_STEP, GRID_STEP, TIE_ATOL, central_differences
 from ..swing import kernels as K
 from ..swing import polynomial as P
+from ..swing import pull_response as PR
 from ..swing.forced import forced_swing_cost_hat
 from ..swing.pull_response import pull_constants, pull_response_row
 
@@ -49,6 +53,7 @@ __all__ = [
     "plane_landing",
     "region_cost",
     "region_grid",
+    "region_table",
     "region_value",
     "tie_scale",
 ]
@@ -61,6 +66,10 @@ PARAMS = tuple(f"{n}_x" for n in PLANE) + tuple(f"{n}_y" for n in PLANE)
 PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
 N_PARAMS = len(PARAMS)
 _TR, _FAM, _FREE, _LAT = 18, 19, 20, 21
+#: First of :func:`region_table`'s rows after those of ``capture_table``.
+G_ROW = ROW + POLY_ROW
+_TABLE: list = []
+_LOCK = threading.Lock()
 
 
 @njit
@@ -142,20 +151,20 @@ def _optimal_value(r, p, o, tr, free, xe):
 
 
 @njit
-def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled):
-    x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    a, b, low, high, tr = p[o + 5], p[o + 6], p[o + 7], p[o + 8], p[_TR]
+def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
+    """One plane's grid values; ``pulled``: plus the pull's response ``yd`` (two rows)."""
+    x0, nu0, s0, sig0 = p[o], p[o + 1], p[o + 2], p[o + 3]
+    a, b, low, high = p[o + 5], p[o + 6], p[o + 7], p[o + 8]
     t0, t1, t2, t3, t4, t5 = tab[0], tab[1], tab[2], tab[3], tab[4], tab[5]
     t6, t7, t8, t9, t10, t11 = tab[6], tab[7], tab[8], tab[9], tab[10], tab[11]
-    pc = pull_constants(tr)
+    y_d, dy_d = yd[0], yd[1]
     for i in range(m):
         k = k0 + i
         y, dy = K.unforced_from_basis(t0[k], x0, nu0, s0, sig0, t1[k], t2[k], t4[k], t5[k],
                                       t6[k], t7[k])  # fmt: skip
         if pulled:
-            yd, dyd = pull_response_row(t0[k], t1[k], t2[k], t3[k], alpha, tr, pc)
-            y += yd
-            dy += dyd
+            y += y_d[i]
+            dy += dy_d[i]
         if free:
             j = _free_j(y, xe * t3[k], a, b, low, high, t8[k])[0]
         else:
@@ -165,27 +174,34 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled):
 
 @njit
 def _grid_plane(p, o, tab, k0, m, free, xe, out, add):
-    """:func:`_optimal_value` on the grid rows (the flags fixed per loop: SIMD where no pull)."""
-    pulled = p[o + 4] != 0.0
+    """:func:`_optimal_value` on the grid rows (the flags fixed per loop: SIMD).
+
+    A pull over before lift-off (``theta_r = 0``) has a zero response: the loop without it.
+    """
+    pulled = p[o + 4] != 0.0 and p[_TR] > 0.0
+    yd = np.empty((2, m if pulled else 0))
+    if pulled:
+        g = (tab[G_ROW], tab[G_ROW + 1]) if tab.shape[0] > G_ROW + 1 else (tab[0][:0], tab[0][:0])
+        PR.pull_grid_rows(tab[0], tab[1], tab[2], tab[3], g, k0, m, p[o + 4], p[_TR], yd)
     if add:
         if free:
             if pulled:
-                _grid_loop(p, o, tab, k0, m, xe, out, True, True, True)
+                _grid_loop(p, o, tab, k0, m, xe, out, True, True, True, yd)
             else:
-                _grid_loop(p, o, tab, k0, m, xe, out, True, True, False)
+                _grid_loop(p, o, tab, k0, m, xe, out, True, True, False, yd)
         elif pulled:
-            _grid_loop(p, o, tab, k0, m, xe, out, True, False, True)
+            _grid_loop(p, o, tab, k0, m, xe, out, True, False, True, yd)
         else:
-            _grid_loop(p, o, tab, k0, m, xe, out, True, False, False)
+            _grid_loop(p, o, tab, k0, m, xe, out, True, False, False, yd)
     elif free:
         if pulled:
-            _grid_loop(p, o, tab, k0, m, xe, out, False, True, True)
+            _grid_loop(p, o, tab, k0, m, xe, out, False, True, True, yd)
         else:
-            _grid_loop(p, o, tab, k0, m, xe, out, False, True, False)
+            _grid_loop(p, o, tab, k0, m, xe, out, False, True, False, yd)
     elif pulled:
-        _grid_loop(p, o, tab, k0, m, xe, out, False, False, True)
+        _grid_loop(p, o, tab, k0, m, xe, out, False, False, True, yd)
     else:
-        _grid_loop(p, o, tab, k0, m, xe, out, False, False, False)
+        _grid_loop(p, o, tab, k0, m, xe, out, False, False, False, yd)
 
 
 @njit
@@ -314,6 +330,25 @@ def region_grid(p, tab, k0, m, out):
     _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False)
     if p[_LAT] != 0.0:
         _grid_plane(p, 9, tab, k0, m, free, _xi_eff(p, 9), out, True)
+
+
+def region_table() -> np.ndarray:
+    """The grid's table of :func:`region_grid` (built on first use, read-only).
+
+    :func:`lipsl.step.capture_cost.capture_table` with two more rows from ``G_ROW``: the
+    series ``g/2, g'/2`` of the pull's response at ``Theta_k < 2``
+    (:func:`lipsl.swing.pull_response.series_rows`; NaN beyond).
+    """
+    if not _TABLE:
+        with _LOCK:
+            if not _TABLE:
+                base = capture_table()
+                tab = np.empty((G_ROW + 2, base.shape[1]))
+                tab[:G_ROW] = base
+                PR.series_rows(base[0], tab[G_ROW], tab[G_ROW + 1])
+                tab.flags.writeable = False
+                _TABLE.append(tab)
+    return _TABLE[0]
 
 
 @njit

@@ -17,7 +17,18 @@ import math
 
 from ..model.compiled import njit
 
-__all__ = ["pull_constants", "pull_response_hat", "pull_response_row"]
+__all__ = [
+    "pull_closed_after",
+    "pull_closed_on",
+    "pull_constants",
+    "pull_grid_rows",
+    "pull_response_hat",
+    "pull_response_row",
+    "pull_series_after",
+    "pull_series_after_g",
+    "pull_series_on",
+    "series_rows",
+]
 
 #: Below this argument ``g`` and ``g'`` are summed as Taylor series (``g ~ x^4/12``).
 _G_SERIES = 2.0
@@ -28,6 +39,12 @@ def _g_half(x):
     """``g(x)/2 = (cosh x + cos x)/2 - 1`` and ``g'(x)/2 = (sinh x - sin x)/2`` [-], stably."""
     if abs(x) >= _G_SERIES:
         return 0.5 * (math.cosh(x) + math.cos(x)) - 1.0, 0.5 * (math.sinh(x) - math.sin(x))
+    return _g_series(x)
+
+
+@njit
+def _g_series(x):
+    """:func:`_g_half` below ``|x| = 2``: Taylor series (no branch, vectorisable in a loop)."""
     # sum_k x^{4k}/(4k)! and sum_k x^{4k-1}/(4k-1)!, k = 1..7: at |x| < 2 the first omitted
     # term (x^31/31!) is below 3e-25
     term = x * x * x / 6.0
@@ -63,19 +80,107 @@ def pull_response_row(theta, c, s, ep, alpha, theta_r, k):
     if alpha == 0.0 or theta_r <= 0.0:
         return 0.0, 0.0
     if theta >= _G_SERIES:
-        inv = 1.0 / ep
-        if theta <= theta_r:  # g/2 = (cosh + cos)/2 - 1, g'/2 = (sinh - sin)/2
-            return alpha * (0.25 * (ep + inv) + 0.5 * c - 1.0), alpha * 0.5 * (0.5 * (ep - inv) - s)
-        big = ep * k[0]  # e^(theta - h)
-        sh_mid, ch_mid = 0.5 * (big - 1.0 / big), 0.5 * (big + 1.0 / big)
-        sn_mid, cs_mid = s * k[3] - c * k[2], c * k[3] + s * k[2]
-        return alpha * (sh_mid * k[1] - sn_mid * k[2]), alpha * (ch_mid * k[1] - cs_mid * k[2])
-    g, dg = _g_half(theta)
+        if theta <= theta_r:
+            return pull_closed_on(c, s, ep, alpha)
+        return pull_closed_after(c, s, ep, alpha, k)
     if theta > theta_r:
-        g2, dg2 = _g_half(theta - theta_r)
-        g -= g2
-        dg -= dg2
+        return pull_series_after(theta, alpha, theta_r)
+    g, dg = _g_half(theta)  # theta <= -2 (never on a duration grid): the closed form
     return alpha * g, alpha * dg
+
+
+@njit
+def pull_closed_on(c, s, ep, alpha):
+    """:func:`pull_response_row` for ``2 <= theta <= theta_r`` (the pull still acting)."""
+    inv = 1.0 / ep  # g/2 = (cosh + cos)/2 - 1, g'/2 = (sinh - sin)/2
+    return alpha * (0.25 * (ep + inv) + 0.5 * c - 1.0), alpha * 0.5 * (0.5 * (ep - inv) - s)
+
+
+@njit
+def pull_closed_after(c, s, ep, alpha, k):
+    """:func:`pull_response_row` for ``theta >= 2``, ``theta > theta_r`` (sum-to-product)."""
+    big = ep * k[0]  # e^(theta - h)
+    sh_mid, ch_mid = 0.5 * (big - 1.0 / big), 0.5 * (big + 1.0 / big)
+    sn_mid, cs_mid = s * k[3] - c * k[2], c * k[3] + s * k[2]
+    return alpha * (sh_mid * k[1] - sn_mid * k[2]), alpha * (ch_mid * k[1] - cs_mid * k[2])
+
+
+@njit
+def pull_series_on(theta, alpha):
+    """:func:`pull_response_row` for ``0 <= theta < 2``, ``theta <= theta_r`` (series)."""
+    g, dg = _g_series(theta)
+    return alpha * g, alpha * dg
+
+
+@njit
+def pull_series_after(theta, alpha, theta_r):
+    """:func:`pull_response_row` for ``theta_r < theta < 2`` (two series)."""
+    g, dg = _g_series(theta)
+    return pull_series_after_g(g, dg, theta, alpha, theta_r)
+
+
+@njit
+def pull_series_after_g(g, dg, theta, alpha, theta_r):
+    """:func:`pull_series_after` with ``g, dg`` the series of ``theta`` (e.g. from a table)."""
+    g2, dg2 = _g_series(theta - theta_r)
+    return alpha * (g - g2), alpha * (dg - dg2)
+
+
+@njit
+def _first_above(t, k0, m, bound, strict):
+    """First ``i < m`` with ``t[k0 + i] > bound`` (``>=`` if not ``strict``), else ``m``."""
+    i = 0
+    while i < m and (t[k0 + i] <= bound if strict else t[k0 + i] < bound):
+        i += 1
+    return i
+
+
+@njit
+def pull_grid_rows(t0, c, s, ep, g, k0, m, alpha, theta_r, out):
+    """:func:`pull_response_row` at ``theta = t0[k0 + i]``, ``i < m``, into ``out[0], out[1]``.
+
+    ``t0`` increasing (a duration grid) with its ``cos, sin, e^theta`` in ``c, s, ep``;
+    ``g``: the two rows of :func:`series_rows` of ``t0`` (empty: summed here). The grid is
+    cut where the series gives way to the closed form and where the pull ends: one loop
+    per branch of :func:`pull_response_row` (values bit for bit its own), none with a
+    branch inside. ``alpha != 0``, ``theta_r > 0``.
+    """
+    b_tr = _first_above(t0, k0, m, theta_r, True)
+    b_2 = _first_above(t0, k0, m, _G_SERIES, False)
+    i1, i3 = min(b_tr, b_2), max(b_tr, b_2)
+    y, dy = out[0], out[1]
+    if g[0].size:
+        g0, g1 = g
+        for i in range(i1):
+            y[i], dy[i] = alpha * g0[k0 + i], alpha * g1[k0 + i]
+        for i in range(i1, b_2):
+            k = k0 + i
+            y[i], dy[i] = pull_series_after_g(g0[k], g1[k], t0[k], alpha, theta_r)
+    else:
+        for i in range(i1):
+            y[i], dy[i] = pull_series_on(t0[k0 + i], alpha)
+        for i in range(i1, b_2):
+            y[i], dy[i] = pull_series_after(t0[k0 + i], alpha, theta_r)
+    for i in range(b_2, i3):
+        k = k0 + i
+        y[i], dy[i] = pull_closed_on(c[k], s[k], ep[k], alpha)
+    pc = pull_constants(theta_r)
+    for i in range(i3, m):
+        k = k0 + i
+        y[i], dy[i] = pull_closed_after(c[k], s[k], ep[k], alpha, pc)
+
+
+@njit
+def series_rows(theta, g, dg):
+    """``g/2, g'/2`` of :func:`pull_response_row`'s series at each ``theta < 2`` (NaN beyond).
+
+    A table of them on the duration grid saves the grid one series per point, bit for bit.
+    """
+    for i in range(theta.size):
+        if abs(theta[i]) < _G_SERIES:
+            g[i], dg[i] = _g_series(theta[i])
+        else:
+            g[i], dg[i] = math.nan, math.nan
 
 
 @njit
