@@ -41,6 +41,7 @@ __all__ = [
     "forced_capture_landing",
     "forced_pelvis",
     "forced_pelvis_hat",
+    "forced_pelvis_row",
     "pull_liftoff",
     "pull_liftoff_hat",
 ]
@@ -130,7 +131,18 @@ def forced_pelvis_hat(theta, x0, nu0, alpha, theta_r):
     ``alpha (cosh theta - cosh(theta - Theta_r))`` as ``2 alpha sinh(theta - Theta_r/2)
     sinh(Theta_r/2)`` (``2 alpha sinh^2(theta/2)`` while the pull acts).
     """
-    ep = math.exp(theta)
+    after = alpha != 0.0 and theta_r > 0.0 and theta > theta_r
+    sh_r = math.sinh(0.5 * theta_r) if after else 0.0
+    return forced_pelvis_row(theta, math.exp(theta), x0, nu0, alpha, theta_r, sh_r)
+
+
+@njit
+def forced_pelvis_row(theta, ep, x0, nu0, alpha, theta_r, sh_r):
+    """:func:`forced_pelvis_hat` with ``ep = e^theta`` and ``sh_r = sinh(Theta_r / 2)`` given.
+
+    For callers that hold both already (a row of the duration grid's table, the constants
+    of a case): the same arithmetic, bit for bit, without their transcendental functions.
+    """
     em = 1.0 / ep
     big_p = 0.5 * (x0 + nu0)
     big_n = 0.5 * (x0 - nu0)
@@ -142,10 +154,9 @@ def forced_pelvis_hat(theta, x0, nu0, alpha, theta_r):
             x += 2.0 * alpha * h * h
             dx += alpha * math.sinh(theta)
         else:
-            h = math.sinh(0.5 * theta_r)
             mid = theta - 0.5 * theta_r
-            x += 2.0 * alpha * math.sinh(mid) * h
-            dx += 2.0 * alpha * math.cosh(mid) * h
+            x += 2.0 * alpha * math.sinh(mid) * sh_r
+            dx += 2.0 * alpha * math.cosh(mid) * sh_r
     return x, dx
 
 

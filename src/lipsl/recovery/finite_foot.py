@@ -250,7 +250,11 @@ def _solve_range(cases, th_min, th_max, out, start, stop, tab):
 
 @njit
 def solve_row(cases, th, out, tab, work):
-    """:func:`solve_step` of the single case ``cases[0]`` with ``th = (Theta_min, Theta_max)``."""
+    """:func:`solve_step` of the single case ``cases[0]`` with ``th = (Theta_min, Theta_max)``.
+
+    The row's derived constants are filled here (:func:`~lipsl.recovery.region_cost.prepare`).
+    """
+    R.prepare(cases[0])
     solve_step(cases[0], th[0], min(th[1], THETA_MAX), out[0], tab, work)
 
 
@@ -293,6 +297,7 @@ def case_params(
     s0 = R.N_PARAMS
     p[:, s0], p[:, s0 + 1] = stance_x
     p[:, s0 + 2], p[:, s0 + 3] = stance_y
+    R.prepare_rows(p)
     return p
 
 

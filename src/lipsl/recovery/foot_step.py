@@ -271,6 +271,7 @@ def _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown):
     else:
         row += [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -math.inf, math.inf]
     row += [w * res, _FAMILY[family], 1.0 if touchdown == "free" else 0.0, 1.0 if lat else 0.0]
+    row += _DERIVED  # filled by the solver (region_cost.prepare)
     row += [-rb, rf, -ya, yb]
     return row, lat, (x0, v0, y0, vy0, res)
 
@@ -340,6 +341,7 @@ def solve_foot_single(sagittal, lateral, side, body, bounds, legs, ext, family, 
 
 
 _FAMILY = {"optimal": 0.0, "cubic": 1.0, "quintic": 2.0}
+_DERIVED = [0.0] * (F.R.N_PARAMS - 22)
 
 
 _LOCAL = threading.local()

@@ -37,7 +37,7 @@ import threading
 import numpy as np
 
 from ..model.compiled import njit
-from ..model.perturbation import effective_capture_point_hat, forced_pelvis_hat
+from ..model.perturbation import effective_capture_point_hat, forced_pelvis_row
 from ..step.capture_cost import POLY_ROW, ROW, capture_row, capture_table
 from ..step.search import FD_STEP, GRID_STEP, TIE_ATOL, central_differences
 from ..swing import kernels as K
@@ -51,6 +51,8 @@ __all__ = [
     "PARAMS",
     "PLANE",
     "plane_landing",
+    "prepare",
+    "prepare_rows",
     "region_cost",
     "region_grid",
     "region_table",
@@ -64,8 +66,11 @@ PLANE = ("x0", "nu0", "s0", "sig0", "alpha", "a", "b", "low", "high")
 #: code, free touchdown (0/1) and whether the y plane takes part (0/1).
 PARAMS = tuple(f"{n}_x" for n in PLANE) + tuple(f"{n}_y" for n in PLANE)
 PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
+#: Then constants derived from them once per case (:func:`prepare`): each plane's effective
+#: capture point and :func:`~lipsl.swing.pull_response.pull_constants` of ``theta_r``.
+PARAMS = (*PARAMS, "xi_eff_x", "xi_eff_y", "pull_c0", "pull_c1", "pull_c2", "pull_c3")
 N_PARAMS = len(PARAMS)
-_TR, _FAM, _FREE, _LAT = 18, 19, 20, 21
+_TR, _FAM, _FREE, _LAT, _XE, _PC = 18, 19, 20, 21, 22, 24
 #: First of :func:`region_table`'s rows after those of ``capture_table``.
 G_ROW = ROW + POLY_ROW
 _TABLE: list = []
@@ -141,7 +146,7 @@ def _optimal_value(r, p, o, tr, free, xe):
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     y, dy = K.unforced_from_basis(r[0], x0, nu0, s0, sig0, r[1], r[2], r[4], r[5], r[6], r[7])
     if alpha != 0.0:
-        yd, dyd = pull_response_row(r[0], r[1], r[2], r[3], alpha, tr, pull_constants(tr))
+        yd, dyd = pull_response_row(r[0], r[1], r[2], r[3], alpha, tr, _pc(p))
         y += yd
         dy += dyd
     c = xe * r[3]
@@ -152,8 +157,8 @@ def _optimal_value(r, p, o, tr, free, xe):
 
 @njit
 def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
-    """One plane's grid values; ``pulled``: plus the pull's response ``yd`` (two rows)."""
-    x0, nu0, s0, sig0 = p[o], p[o + 1], p[o + 2], p[o + 3]
+    """One plane's grid values; ``pulled``: plus ``alpha`` times the unit response ``yd``."""
+    x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     a, b, low, high = p[o + 5], p[o + 6], p[o + 7], p[o + 8]
     t0, t1, t2, t3, t4, t5 = tab[0], tab[1], tab[2], tab[3], tab[4], tab[5]
     t6, t7, t8, t9, t10, t11 = tab[6], tab[7], tab[8], tab[9], tab[10], tab[11]
@@ -162,9 +167,9 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
         k = k0 + i
         y, dy = K.unforced_from_basis(t0[k], x0, nu0, s0, sig0, t1[k], t2[k], t4[k], t5[k],
                                       t6[k], t7[k])  # fmt: skip
-        if pulled:
-            y += y_d[i]
-            dy += dy_d[i]
+        if pulled:  # alpha (1 x) = alpha x: the response to the pull alpha, bit for bit
+            y += alpha * y_d[i]
+            dy += alpha * dy_d[i]
         if free:
             j = _free_j(y, xe * t3[k], a, b, low, high, t8[k])[0]
         else:
@@ -173,16 +178,13 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
 
 
 @njit
-def _grid_plane(p, o, tab, k0, m, free, xe, out, add):
+def _grid_plane(p, o, tab, k0, m, free, xe, out, add, yd):
     """:func:`_optimal_value` on the grid rows (the flags fixed per loop: SIMD).
 
-    A pull over before lift-off (``theta_r = 0``) has a zero response: the loop without it.
+    ``yd``: the response to a unit pull on the grid (:func:`_unit_response`). A pull over
+    before lift-off (``theta_r = 0``) has a zero response: the loop without it.
     """
     pulled = p[o + 4] != 0.0 and p[_TR] > 0.0
-    yd = np.empty((2, m if pulled else 0))
-    if pulled:
-        g = (tab[G_ROW], tab[G_ROW + 1]) if tab.shape[0] > G_ROW + 1 else (tab[0][:0], tab[0][:0])
-        PR.pull_grid_rows(tab[0], tab[1], tab[2], tab[3], g, k0, m, p[o + 4], p[_TR], yd)
     if add:
         if free:
             if pulled:
@@ -212,11 +214,11 @@ def _optimal_plane(r, p, o, tr, free):
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
     y, dy = K.unforced_from_basis(theta, x0, nu0, s0, sig0, cs, sn, r[4], r[5], r[6], r[7])
-    yd, dyd = pull_response_row(theta, cs, sn, big_e, alpha, tr, pull_constants(tr))
+    yd, dyd = pull_response_row(theta, cs, sn, big_e, alpha, tr, _pc(p))
     y += yd
     dy += dyd
-    c = effective_capture_point_hat(x0, nu0, alpha, tr) * big_e
-    xp, dxp = forced_pelvis_hat(theta, x0, nu0, alpha, tr)
+    c = _xi_eff(p, o) * big_e
+    xp, dxp = forced_pelvis_row(theta, big_e, x0, nu0, alpha, tr, p[_PC + 1])
     y2, y3 = xp - y, dxp - dy
     if free:
         xc0, xc1, xc2, ok = _clip_jet(y, dy, y2, c, *lim)
@@ -243,7 +245,7 @@ def _optimal_plane(r, p, o, tr, free):
 def _polynomial_plane(theta, p, o, tr, family, free):
     """``J*`` of one plane (polynomial family) and its landing point (no derivatives)."""
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    c = effective_capture_point_hat(x0, nu0, alpha, tr) * math.exp(theta)
+    c = _xi_eff(p, o) * math.exp(theta)
     lo = max(c - p[o + 5], p[o + 7])
     hi = min(c + p[o + 6], p[o + 8])
     if lo > hi + _slack(hi, c):
@@ -275,7 +277,27 @@ def plane_landing(theta, p, o):
 @njit
 def _xi_eff(p, o):
     """Effective capture point at lift-off of the plane starting at ``p[o]`` [m]."""
-    return effective_capture_point_hat(p[o], p[o + 1], p[o + 4], p[_TR])
+    return p[_XE + o // 9]
+
+
+@njit
+def _pc(p):
+    return p[_PC], p[_PC + 1], p[_PC + 2], p[_PC + 3]
+
+
+@njit
+def prepare(p):
+    """Fill the derived constants of the case ``p`` (:data:`PARAMS`) from the others."""
+    for c, o in ((0, 0), (1, 9)):
+        p[_XE + c] = effective_capture_point_hat(p[o], p[o + 1], p[o + 4], p[_TR])
+    p[_PC], p[_PC + 1], p[_PC + 2], p[_PC + 3] = pull_constants(p[_TR])
+
+
+@njit
+def prepare_rows(cases):
+    """:func:`prepare` of every row of ``cases``."""
+    for i in range(cases.shape[0]):
+        prepare(cases[i])
 
 
 @njit
@@ -327,9 +349,21 @@ def region_grid(p, tab, k0, m, out):
             out[i] = _polynomial_value((k0 + i) * GRID_STEP, p)
         return
     free = p[_FREE] != 0.0
-    _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False)
+    yd = _unit_response(p, tab, k0, m)
+    _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False, yd)
     if p[_LAT] != 0.0:
-        _grid_plane(p, 9, tab, k0, m, free, _xi_eff(p, 9), out, True)
+        _grid_plane(p, 9, tab, k0, m, free, _xi_eff(p, 9), out, True, yd)
+
+
+@njit
+def _unit_response(p, tab, k0, m):
+    """``(y_d, y_d')`` of a unit pull on the grid, shared by both planes (empty: no pull).
+
+    Each plane's response is ``alpha`` times this one, bit for bit (every branch of the
+    response is ``alpha`` times a product, the factors 0.5 exact).
+    """
+    pulled = p[4] != 0.0 or (p[_LAT] != 0.0 and p[13] != 0.0)
+    return PR.unit_grid_response(tab, G_ROW, k0, m if pulled and p[_TR] > 0.0 else 0, p[_TR])
 
 
 def region_table() -> np.ndarray:

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..model.compiled import njit
 
 __all__ = [
@@ -28,6 +30,7 @@ __all__ = [
     "pull_series_after_g",
     "pull_series_on",
     "series_rows",
+    "unit_grid_response",
 ]
 
 #: Below this argument ``g`` and ``g'`` are summed as Taylor series (``g ~ x^4/12``).
@@ -168,6 +171,20 @@ def pull_grid_rows(t0, c, s, ep, g, k0, m, alpha, theta_r, out):
     for i in range(i3, m):
         k = k0 + i
         y[i], dy[i] = pull_closed_after(c[k], s[k], ep[k], alpha, pc)
+
+
+@njit
+def unit_grid_response(tab, g_row, k0, m, theta_r):
+    """:func:`pull_grid_rows` of a unit pull (``alpha = 1``) as a new ``(2, m)`` array.
+
+    ``tab``: the duration grid's table (rows 0-3: ``theta, cos, sin, e^theta``), with the
+    rows of :func:`series_rows` at ``g_row, g_row + 1`` if it has them.
+    """
+    out = np.empty((2, m))
+    if m:
+        g = (tab[g_row], tab[g_row + 1]) if tab.shape[0] > g_row + 1 else (tab[0][:0], tab[0][:0])
+        pull_grid_rows(tab[0], tab[1], tab[2], tab[3], g, k0, m, 1.0, theta_r, out)
+    return out
 
 
 @njit
