@@ -357,13 +357,13 @@ def region_grid(p, tab, k0, m, out):
 
 @njit
 def _unit_response(p, tab, k0, m):
-    """``(y_d, y_d')`` of a unit pull on the grid, shared by both planes (empty: no pull).
+    """``(y_d, y_d')`` of a unit pull on the grid, for both planes (empty: no pull).
 
-    Each plane's response is ``alpha`` times this one, bit for bit (every branch of the
-    response is ``alpha`` times a product, the factors 0.5 exact).
+    Each plane's is ``alpha`` times it, bit for bit (every branch of the response is
+    ``alpha`` times a product, its factors 0.5 exact).
     """
-    pulled = p[4] != 0.0 or (p[_LAT] != 0.0 and p[13] != 0.0)
-    return PR.unit_grid_response(tab, G_ROW, k0, m if pulled and p[_TR] > 0.0 else 0, p[_TR])
+    pulled = (p[4] != 0.0 or (p[_LAT] != 0.0 and p[13] != 0.0)) and p[_TR] > 0.0
+    return PR.unit_grid_response(tab, G_ROW, k0, m if pulled else 0, p[_TR], _pc(p))
 
 
 def region_table() -> np.ndarray:

@@ -130,60 +130,55 @@ def pull_series_after_g(g, dg, theta, alpha, theta_r):
 
 
 @njit
-def _first_above(t, k0, m, bound, strict):
-    """First ``i < m`` with ``t[k0 + i] > bound`` (``>=`` if not ``strict``), else ``m``."""
+def _first_above(tab, k0, m, bound, strict):
+    """First ``i < m`` with ``tab[0, k0 + i] > bound`` (``>=`` if not ``strict``), else ``m``."""
     i = 0
-    while i < m and (t[k0 + i] <= bound if strict else t[k0 + i] < bound):
+    while i < m and (tab[0, k0 + i] <= bound if strict else tab[0, k0 + i] < bound):
         i += 1
     return i
 
 
 @njit
-def pull_grid_rows(t0, c, s, ep, g, k0, m, alpha, theta_r, out):
-    """:func:`pull_response_row` at ``theta = t0[k0 + i]``, ``i < m``, into ``out[0], out[1]``.
+def pull_grid_rows(tab, g_row, k0, m, alpha, theta_r, pc, out):
+    """:func:`pull_response_row` at ``theta = tab[0, k0 + i]``, ``i < m``, into ``out[:, i]``.
 
-    ``t0`` increasing (a duration grid) with its ``cos, sin, e^theta`` in ``c, s, ep``;
-    ``g``: the two rows of :func:`series_rows` of ``t0`` (empty: summed here). The grid is
-    cut where the series gives way to the closed form and where the pull ends: one loop
-    per branch of :func:`pull_response_row` (values bit for bit its own), none with a
-    branch inside. ``alpha != 0``, ``theta_r > 0``.
+    ``tab``: the duration grid's table (rows 0-3: ``theta`` increasing, ``cos, sin,
+    e^theta``), with the rows of :func:`series_rows` at ``g_row, g_row + 1`` if it has them
+    (else the series is summed here); ``pc``: :func:`pull_constants` of ``theta_r``. The
+    grid is cut where the series gives way to the closed form and where the pull ends: one
+    loop per branch of :func:`pull_response_row` (values bit for bit its own), none with a
+    branch inside; elements are read in place (no views: no reference counting per call).
+    ``alpha != 0``, ``theta_r > 0``.
     """
-    b_tr = _first_above(t0, k0, m, theta_r, True)
-    b_2 = _first_above(t0, k0, m, _G_SERIES, False)
+    b_tr = _first_above(tab, k0, m, theta_r, True)
+    b_2 = _first_above(tab, k0, m, _G_SERIES, False)
     i1, i3 = min(b_tr, b_2), max(b_tr, b_2)
-    y, dy = out[0], out[1]
-    if g[0].size:
-        g0, g1 = g
+    if tab.shape[0] > g_row + 1:
         for i in range(i1):
-            y[i], dy[i] = alpha * g0[k0 + i], alpha * g1[k0 + i]
+            out[0, i], out[1, i] = alpha * tab[g_row, k0 + i], alpha * tab[g_row + 1, k0 + i]
         for i in range(i1, b_2):
             k = k0 + i
-            y[i], dy[i] = pull_series_after_g(g0[k], g1[k], t0[k], alpha, theta_r)
+            g = (tab[g_row, k], tab[g_row + 1, k])
+            out[0, i], out[1, i] = pull_series_after_g(g[0], g[1], tab[0, k], alpha, theta_r)
     else:
         for i in range(i1):
-            y[i], dy[i] = pull_series_on(t0[k0 + i], alpha)
+            out[0, i], out[1, i] = pull_series_on(tab[0, k0 + i], alpha)
         for i in range(i1, b_2):
-            y[i], dy[i] = pull_series_after(t0[k0 + i], alpha, theta_r)
+            out[0, i], out[1, i] = pull_series_after(tab[0, k0 + i], alpha, theta_r)
     for i in range(b_2, i3):
         k = k0 + i
-        y[i], dy[i] = pull_closed_on(c[k], s[k], ep[k], alpha)
-    pc = pull_constants(theta_r)
+        out[0, i], out[1, i] = pull_closed_on(tab[1, k], tab[2, k], tab[3, k], alpha)
     for i in range(i3, m):
         k = k0 + i
-        y[i], dy[i] = pull_closed_after(c[k], s[k], ep[k], alpha, pc)
+        out[0, i], out[1, i] = pull_closed_after(tab[1, k], tab[2, k], tab[3, k], alpha, pc)
 
 
 @njit
-def unit_grid_response(tab, g_row, k0, m, theta_r):
-    """:func:`pull_grid_rows` of a unit pull (``alpha = 1``) as a new ``(2, m)`` array.
-
-    ``tab``: the duration grid's table (rows 0-3: ``theta, cos, sin, e^theta``), with the
-    rows of :func:`series_rows` at ``g_row, g_row + 1`` if it has them.
-    """
+def unit_grid_response(tab, g_row, k0, m, theta_r, pc):
+    """:func:`pull_grid_rows` of a unit pull (``alpha = 1``) as a new ``(2, m)`` array."""
     out = np.empty((2, m))
     if m:
-        g = (tab[g_row], tab[g_row + 1]) if tab.shape[0] > g_row + 1 else (tab[0][:0], tab[0][:0])
-        pull_grid_rows(tab[0], tab[1], tab[2], tab[3], g, k0, m, 1.0, theta_r, out)
+        pull_grid_rows(tab, g_row, k0, m, 1.0, theta_r, pc, out)
     return out
 
 
