@@ -280,23 +280,24 @@ def case_params(
     :data:`~lipsl.recovery.region_cost.PLANE` (arrays broadcast to ``n``); ``stance_x`` and
     ``stance_y`` the stance foot's CoP range ``(lo, hi)`` in each plane.
     """
-    p = np.empty((n, N_CASE))
+    q = np.empty((N_CASE, n))  # filled by rows (contiguous), then transposed once
     for i, v in enumerate(x):
-        p[:, i] = v
+        q[i] = v
     if y is None:
-        p[:, 9:18] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -np.inf, np.inf)
-        p[:, R._LAT] = 0.0
+        q[9:18] = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -np.inf, np.inf])[:, None]
+        q[R._LAT] = 0.0
         stance_y = (0.0, 0.0)
     else:
         for i, v in enumerate(y):
-            p[:, 9 + i] = v
-        p[:, R._LAT] = 1.0
-    p[:, R._TR] = theta_r
-    p[:, R._FAM] = P.FAMILY_CODES[family]
-    p[:, R._FREE] = 1.0 if touchdown == "free" else 0.0
+            q[9 + i] = v
+        q[R._LAT] = 1.0
+    q[R._TR] = theta_r
+    q[R._FAM] = P.FAMILY_CODES[family]
+    q[R._FREE] = 1.0 if touchdown == "free" else 0.0
     s0 = R.N_PARAMS
-    p[:, s0], p[:, s0 + 1] = stance_x
-    p[:, s0 + 2], p[:, s0 + 3] = stance_y
+    q[s0], q[s0 + 1] = stance_x
+    q[s0 + 2], q[s0 + 3] = stance_y
+    p = np.ascontiguousarray(q.T)
     R.prepare_rows(p)
     return p
 

@@ -11,6 +11,7 @@ bounds; the lift-off state a pull gives.
 
 from __future__ import annotations
 
+import itertools
 import math
 import threading
 
@@ -47,10 +48,15 @@ def _liftoff(a, n, w):
         mass, dur, react = (
             _get(a, k, 0.0, n) for k in ("body_mass", "pull_duration", "reaction_time")
         )
-        fx, fy = _get(a, "pull_force", 0.0, n), _get(a, "pull_force_y", 0.0, n)
+        fx = _get(a, "pull_force", 0.0, n)
         x0, v0, res = pull_liftoff(fx, dur, react, mass, w)
-        y0, vy0, _ = pull_liftoff(fy, dur, react, mass, w)
-        alpha, alpha_y = fx / (mass * w * w), fy / (mass * w * w)
+        alpha = fx / (mass * w * w)
+        if "pull_force_y" in a:
+            fy = _get(a, "pull_force_y", 0.0, n)
+            y0, vy0, _ = pull_liftoff(fy, dur, react, mass, w)
+            alpha_y = fy / (mass * w * w)
+        else:  # no lateral pull: at rest (pull_liftoff of 0 N is +0.0 exactly)
+            y0, vy0 = np.zeros(n), np.zeros(n)
     return x0, v0, y0, vy0, res, alpha, alpha_y
 
 
@@ -227,20 +233,27 @@ def _reason(status, o, p, t_min, th_min):
 
 
 def _liftoff_states(a, n, state, lateral):
-    x0, v0, y0, vy0, res = (v.tolist() for v in state)
-    time = (_get(a, "pull_onset", 0.0, n) + _get(a, "reaction_time", 0.0, n)).tolist()
-    out = np.empty(n, dtype=object)
+    x0, v0, y0, vy0, res = (_column(v) for v in state)
+    time = _column(_get(a, "pull_onset", 0.0, n) + _get(a, "reaction_time", 0.0, n))
     if lateral:
-        out[:] = [
+        rows = [
             {"x0": a_, "v0": b_, "y0": c_, "vy0": d_, "time": t_, "pull_residual": r_}
-            for a_, b_, c_, d_, t_, r_ in zip(x0, v0, y0, vy0, time, res, strict=True)
+            for a_, b_, c_, d_, t_, r_ in zip(x0, v0, y0, vy0, time, res, strict=False)
         ]
     else:
-        out[:] = [
+        rows = [
             {"x0": a_, "v0": b_, "time": t_, "pull_residual": r_}
-            for a_, b_, t_, r_ in zip(x0, v0, time, res, strict=True)
+            for a_, b_, t_, r_ in zip(x0, v0, time, res, strict=False)
         ]
-    return out
+    return np.fromiter(rows, dtype=object, count=n)
+
+
+def _column(v):
+    """The floats of ``v``: one float repeated when all are the same bits, else a list."""
+    bits = v.view(np.int64)
+    if v.size and (bits == bits[0]).all():
+        return itertools.repeat(float(v[0]), v.size)
+    return v.tolist()
 
 
 def _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown):
