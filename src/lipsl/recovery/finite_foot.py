@@ -201,8 +201,7 @@ def _infeasible_bits(p, status):
 def solve_step(p, th_min, th_max, out, tab, work):
     """Solve one case: ``p`` (length ``N_CASE``), duration bounds in Theta, row ``out``.
 
-    ``tab``: :func:`lipsl.recovery.region_cost.region_table` (or ``capture_table``, slower
-    with a pull); ``work``: scratch of the grid.
+    ``tab``: :func:`lipsl.recovery.region_cost.region_table`; ``work``: scratch of the grid.
     """
     lateral = p[R._LAT] != 0.0
     xe_x, lo_x, hi_x = _window(p, 0, th_min, th_max)

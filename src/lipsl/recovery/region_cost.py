@@ -343,7 +343,7 @@ def region_cost(theta, p, order):
 
 @njit
 def region_grid(p, tab, k0, m, out):
-    """Grid values of :func:`region_cost` from the rows of ``capture_table`` (bit for bit)."""
+    """Grid values of :func:`region_cost` from the rows of :func:`region_table` (bit for bit)."""
     if int(p[_FAM]) != P.OPTIMAL:
         for i in range(m):
             out[i] = _polynomial_value((k0 + i) * GRID_STEP, p)

@@ -143,34 +143,42 @@ def pull_grid_rows(tab, g_row, k0, m, alpha, theta_r, pc, out):
     """:func:`pull_response_row` at ``theta = tab[0, k0 + i]``, ``i < m``, into ``out[:, i]``.
 
     ``tab``: the duration grid's table (rows 0-3: ``theta`` increasing, ``cos, sin,
-    e^theta``), with the rows of :func:`series_rows` at ``g_row, g_row + 1`` if it has them
-    (else the series is summed here); ``pc``: :func:`pull_constants` of ``theta_r``. The
-    grid is cut where the series gives way to the closed form and where the pull ends: one
-    loop per branch of :func:`pull_response_row` (values bit for bit its own), none with a
-    branch inside; elements are read in place (no views: no reference counting per call).
-    ``alpha != 0``, ``theta_r > 0``.
+    e^theta``) with the rows of :func:`series_rows` at ``g_row, g_row + 1`` (required);
+    ``pc``: :func:`pull_constants` of ``theta_r``. The grid is cut where the series gives way
+    to the closed form and where the pull ends: one loop per branch of
+    :func:`pull_response_row` (values bit for bit its own), none with a branch inside, the
+    long ones over 1-d slices in loops of their own (SIMD). ``alpha != 0``, ``theta_r > 0``.
     """
+    if tab.shape[0] <= g_row + 1:
+        raise ValueError("the duration grid's table has no series rows (region_table)")
     b_tr = _first_above(tab, k0, m, theta_r, True)
     b_2 = _first_above(tab, k0, m, _G_SERIES, False)
     i1, i3 = min(b_tr, b_2), max(b_tr, b_2)
-    if tab.shape[0] > g_row + 1:
-        for i in range(i1):
-            out[0, i], out[1, i] = alpha * tab[g_row, k0 + i], alpha * tab[g_row + 1, k0 + i]
-        for i in range(i1, b_2):
-            k = k0 + i
-            g = (tab[g_row, k], tab[g_row + 1, k])
-            out[0, i], out[1, i] = pull_series_after_g(g[0], g[1], tab[0, k], alpha, theta_r)
-    else:
-        for i in range(i1):
-            out[0, i], out[1, i] = pull_series_on(tab[0, k0 + i], alpha)
-        for i in range(i1, b_2):
-            out[0, i], out[1, i] = pull_series_after(tab[0, k0 + i], alpha, theta_r)
+    for i in range(i1):
+        out[0, i], out[1, i] = alpha * tab[g_row, k0 + i], alpha * tab[g_row + 1, k0 + i]
+    if b_2 > i1:
+        a, b = k0 + i1, k0 + b_2
+        g, dg = tab[g_row, a:b], tab[g_row + 1, a:b]
+        _series_after_loop(g, dg, tab[0, a:b], alpha, theta_r, out[0, i1:b_2], out[1, i1:b_2])
     for i in range(b_2, i3):
         k = k0 + i
         out[0, i], out[1, i] = pull_closed_on(tab[1, k], tab[2, k], tab[3, k], alpha)
-    for i in range(i3, m):
-        k = k0 + i
-        out[0, i], out[1, i] = pull_closed_after(tab[1, k], tab[2, k], tab[3, k], alpha, pc)
+    if m > i3:
+        a, b = k0 + i3, k0 + m
+        c, s, ep = tab[1, a:b], tab[2, a:b], tab[3, a:b]
+        _closed_after_loop(c, s, ep, alpha, pc, out[0, i3:m], out[1, i3:m])
+
+
+@njit
+def _series_after_loop(g, dg, theta, alpha, theta_r, y, dy):
+    for i in range(theta.size):
+        y[i], dy[i] = pull_series_after_g(g[i], dg[i], theta[i], alpha, theta_r)
+
+
+@njit
+def _closed_after_loop(c, s, ep, alpha, pc, y, dy):
+    for i in range(c.size):
+        y[i], dy[i] = pull_closed_after(c[i], s[i], ep[i], alpha, pc)
 
 
 @njit
