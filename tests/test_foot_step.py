@@ -453,3 +453,35 @@ def test_cli_takes_the_rectangle_and_the_lateral_pull(capsys):
     assert d["landing_in_region_y"] in ("interior", "right edge", "left edge")
     assert main(["predict", "--v0", "0.6", "--cop-front", "0.1", "--cop-lateral", "-1"]) == 2
     assert "cop-lateral" in capsys.readouterr().err
+
+
+def test_grid_pieces_of_the_pull_response_and_region_grid_are_bit_for_bit():
+    """The pull's response on the grid (pieces, tabulated series, a unit response scaled per
+    plane) equals ``pull_response_row`` at every grid point, and ``region_grid`` equals
+    ``region_cost`` there (across the series/closed-form and pull-end cuts), bit for bit."""
+    from lipsl.step.search import GRID_STEP
+    from lipsl.swing.pull_response import pull_constants, pull_response_row, unit_grid_response
+
+    tab = R.region_table()
+    rng = np.random.default_rng(21)
+    for it in range(60):
+        tr = [0.01, 0.8, 1.999, 2.0, 3.3, 6.0][it % 6] if it < 12 else rng.uniform(0.0, 4.0)
+        k0, m = int(rng.integers(1, 30)), int(rng.integers(1, 90))  # Theta = 0: never searched
+        alpha = rng.uniform(-0.3, 0.3)
+        unit = unit_grid_response(tab, R.G_ROW, k0, m, tr, pull_constants(tr))
+        for i in range(m):
+            t = tab[0, k0 + i]
+            y, dy = pull_response_row(t, math.cos(t), math.sin(t), math.exp(t), alpha, tr,
+                                      pull_constants(tr))  # fmt: skip
+            assert (alpha * unit[0, i], alpha * unit[1, i]) == (y, dy)
+        x = _plane(rng.uniform(-0.1, 0.1), rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3),
+                   rng.uniform(-0.2, 0.2), alpha, *rng.uniform(0.0, 0.15, 2))  # fmt: skip
+        y_plane = _plane(rng.uniform(-0.1, 0.1), rng.uniform(-0.4, 0.4), -0.2, 0.0,
+                         rng.uniform(-0.3, 0.3) * (it % 3 != 0), 0.02, 0.04)  # fmt: skip
+        p = case_params(1, x, y_plane if it % 2 else None, theta_r=tr, stance_x=(0, 0),
+                        stance_y=(0, 0) if it % 2 else None,
+                        touchdown="free" if it % 4 == 3 else "zero")[0]  # fmt: skip
+        out = np.empty(m)
+        R.region_grid(p, tab, k0, m, out)
+        ref = np.array([R.region_cost((k0 + i) * GRID_STEP, p, 0)[0] for i in range(m)])
+        np.testing.assert_array_equal(out, ref)
