@@ -19,7 +19,7 @@ import lipsl
 from lipsl.model.body import Body, LiftoffState
 from lipsl.model.perturbation import pull_liftoff
 from lipsl.recovery import region_cost as R
-from lipsl.recovery.finite_foot import case_params, minimize_step, solve_steps
+from lipsl.recovery.finite_foot import case_params, minimize_step, region_table, solve_steps
 from lipsl.swing.forced import forced_swing_cost, solve_pulled_swing
 
 BODY = Body.default()
@@ -462,7 +462,7 @@ def test_grid_pieces_of_the_pull_response_and_region_grid_are_bit_for_bit():
     from lipsl.step.search import GRID_STEP
     from lipsl.swing.pull_response import pull_constants, pull_response_row, unit_grid_response
 
-    tab = R.region_table()
+    tab = region_table()
     rng = np.random.default_rng(21)
     for it in range(60):
         tr = [0.01, 0.8, 1.999, 2.0, 3.3, 6.0][it % 6] if it < 12 else rng.uniform(0.0, 4.0)

@@ -21,15 +21,18 @@ sagittal step (the multi-step planner and the figures call it).
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 
 from ..model.compiled import njit, run_blocks
 from ..model.perturbation import effective_capture_point_hat
+from ..step.capture_cost import capture_table
 from ..step.core import ACTIVE_RTOL, BIT
 from ..step.search import THETA_MAX, better, search
 from ..swing import polynomial as P
 from ..swing.forced import forced_peak_control, forced_swing_peak_hat
+from ..swing.pull_response import series_rows
 from . import region_cost as R
 from .capture_region import (
     breakpoints,
@@ -50,6 +53,7 @@ __all__ = [
     "STEP",
     "case_params",
     "minimize_step",
+    "region_table",
     "solve_row",
     "solve_step",
     "solve_steps",
@@ -201,7 +205,7 @@ def _infeasible_bits(p, status):
 def solve_step(p, th_min, th_max, out, tab, work):
     """Solve one case: ``p`` (length ``N_CASE``), duration bounds in Theta, row ``out``.
 
-    ``tab``: :func:`lipsl.recovery.region_cost.region_table`; ``work``: scratch of the grid.
+    ``tab``: :func:`region_table`; ``work``: scratch of the grid.
     """
     lateral = p[R._LAT] != 0.0
     xe_x, lo_x, hi_x = _window(p, 0, th_min, th_max)
@@ -265,7 +269,7 @@ def solve_steps(cases: np.ndarray, th_min: np.ndarray, th_max: np.ndarray) -> np
     """
     n = cases.shape[0]
     out = np.empty((n, N_OUT))
-    tab = R.region_table()
+    tab = region_table()
     run_blocks(lambda a, b: _solve_range(cases, th_min, th_max, out, a, b, tab), n)
     return out
 
@@ -365,3 +369,26 @@ def peak_torque_hat(theta, x0, nu0, s0, sig0, x_land, alpha, theta_r, family, to
     return forced_peak_control(
         theta, x0, nu0, s0, sig0, x_land, alpha, theta_r, family=family, touchdown=touchdown
     )
+
+
+_TABLE: list = []
+_LOCK = threading.Lock()
+
+
+def region_table() -> np.ndarray:
+    """The grid table of :func:`~lipsl.recovery.region_cost.region_grid` (built once, read-only).
+
+    :func:`lipsl.step.capture_cost.capture_table` with two more rows from ``region_cost.G_ROW``: the
+    series ``g/2, g'/2`` of the pull's response at ``Theta_k < 2``
+    (:func:`lipsl.swing.pull_response.series_rows`; NaN beyond).
+    """
+    if not _TABLE:
+        with _LOCK:
+            if not _TABLE:
+                base = capture_table()
+                tab = np.empty((R.G_ROW + 2, base.shape[1]))
+                tab[: R.G_ROW] = base
+                series_rows(base[0], tab[R.G_ROW], tab[R.G_ROW + 1])
+                tab.flags.writeable = False
+                _TABLE.append(tab)
+    return _TABLE[0]

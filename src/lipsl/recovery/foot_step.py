@@ -325,7 +325,7 @@ def solve_foot_single(sagittal, lateral, side, body, bounds, legs, ext, family, 
     p = np.array([row])
     th = np.array([w * bounds.min_duration, w * bounds.max_duration])
     out = np.empty((1, F.N_OUT))
-    F.solve_row(p, th, out, F.R.region_table(), _scratch())
+    F.solve_row(p, th, out, F.region_table(), _scratch())
     o = out[0].tolist()
     status = int(o[0])
     step, no_step = status == F.STEP, status == F.NO_STEP

@@ -32,13 +32,10 @@ parameters travel as one float array (layout :data:`PARAMS`).
 from __future__ import annotations
 
 import math
-import threading
-
-import numpy as np
 
 from ..model.compiled import njit
 from ..model.perturbation import effective_capture_point_hat, forced_pelvis_row
-from ..step.capture_cost import POLY_ROW, ROW, capture_row, capture_table
+from ..step.capture_cost import POLY_ROW, ROW, capture_row
 from ..step.search import FD_STEP, GRID_STEP, TIE_ATOL, central_differences
 from ..swing import kernels as K
 from ..swing import polynomial as P
@@ -55,7 +52,6 @@ __all__ = [
     "prepare_rows",
     "region_cost",
     "region_grid",
-    "region_table",
     "region_value",
     "tie_scale",
 ]
@@ -71,10 +67,8 @@ PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
 PARAMS = (*PARAMS, "xi_eff_x", "xi_eff_y", "pull_c0", "pull_c1", "pull_c2", "pull_c3")
 N_PARAMS = len(PARAMS)
 _TR, _FAM, _FREE, _LAT, _XE, _PC = 18, 19, 20, 21, 22, 24
-#: First of :func:`region_table`'s rows after those of ``capture_table``.
+#: First of the rows of :func:`lipsl.recovery.finite_foot.region_table` after ``capture_table``'s.
 G_ROW = ROW + POLY_ROW
-_TABLE: list = []
-_LOCK = threading.Lock()
 
 
 @njit
@@ -137,16 +131,16 @@ def _free_j(y, c, a, b, low, high, w11):
 
 
 @njit
-def _optimal_value(r, p, o, tr, free, xe):
+def _optimal_value(r, p, o, tr, free, xe, u):
     """``(J*, p_land)`` of one plane (family ``optimal``) from the row ``r`` (value only).
 
-    ``xe``: the plane's effective capture point (:func:`_xi_eff`). The same arithmetic as
-    :func:`_grid_plane` and as the value part of :func:`_optimal_plane`.
+    ``xe``: the plane's effective capture point (:func:`_xi_eff`); ``u``: :func:`_unit`. The
+    same arithmetic as :func:`_grid_plane` and as the value part of :func:`_optimal_plane`.
     """
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     y, dy = K.unforced_from_basis(r[0], x0, nu0, s0, sig0, r[1], r[2], r[4], r[5], r[6], r[7])
     if alpha != 0.0:
-        yd, dyd = pull_response_row(r[0], r[1], r[2], r[3], alpha, tr, _pc(p))
+        yd, dyd = _scaled(u, alpha, tr)
         y += yd
         dy += dyd
     c = xe * r[3]
@@ -207,14 +201,26 @@ def _grid_plane(p, o, tab, k0, m, free, xe, out, add, yd):
 
 
 @njit
-def _optimal_plane(r, p, o, tr, free):
+def _unit(r, p):
+    """The response ``(y_d, y_d')`` to a unit pull at the row ``r``, for both planes."""
+    return pull_response_row(r[0], r[1], r[2], r[3], 1.0, p[_TR], _pc(p))
+
+
+@njit
+def _scaled(u, alpha, tr):
+    """``alpha u``: :func:`pull_response_row` of ``alpha``, bit for bit (0.5 factors exact)."""
+    return (alpha * u[0], alpha * u[1]) if alpha != 0.0 and tr > 0.0 else (0.0, 0.0)
+
+
+@njit
+def _optimal_plane(r, p, o, tr, free, u):
     """``(J*, J*', J*'', p_land)`` of one plane (family ``optimal``) from the row ``r``."""
     theta, cs, sn, big_e = r[0], r[1], r[2], r[3]
     w11, w12, w22, det = r[8], r[9], r[10], r[11]
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
     y, dy = K.unforced_from_basis(theta, x0, nu0, s0, sig0, cs, sn, r[4], r[5], r[6], r[7])
-    yd, dyd = pull_response_row(theta, cs, sn, big_e, alpha, tr, _pc(p))
+    yd, dyd = _scaled(u, alpha, tr)
     y += yd
     dy += dyd
     c = _xi_eff(p, o) * big_e
@@ -271,7 +277,8 @@ def plane_landing(theta, p, o):
     family, free, tr = int(p[_FAM]), p[_FREE] != 0.0, p[_TR]
     if family != P.OPTIMAL:
         return _polynomial_plane(theta, p, o, tr, family, free)
-    return _optimal_value(capture_row(theta), p, o, tr, free, _xi_eff(p, o))
+    r = capture_row(theta)
+    return _optimal_value(r, p, o, tr, free, _xi_eff(p, o), _unit(r, p))
 
 
 @njit
@@ -302,15 +309,15 @@ def prepare_rows(cases):
 
 @njit
 def _optimal_total(r, p, order, xe_x, xe_y):
-    tr, free = p[_TR], p[_FREE] != 0.0
+    tr, free, u = p[_TR], p[_FREE] != 0.0, _unit(r, p)
     if order == 0:
-        j = _optimal_value(r, p, 0, tr, free, xe_x)[0]
+        j = _optimal_value(r, p, 0, tr, free, xe_x, u)[0]
         if p[_LAT] != 0.0:
-            j += _optimal_value(r, p, 9, tr, free, xe_y)[0]
+            j += _optimal_value(r, p, 9, tr, free, xe_y, u)[0]
         return j, 0.0, 0.0
-    j0, j1, j2, _ = _optimal_plane(r, p, 0, tr, free)
+    j0, j1, j2, _ = _optimal_plane(r, p, 0, tr, free, u)
     if p[_LAT] != 0.0:
-        k0, k1, k2, _ = _optimal_plane(r, p, 9, tr, free)
+        k0, k1, k2, _ = _optimal_plane(r, p, 9, tr, free, u)
         j0, j1, j2 = j0 + k0, j1 + k1, j2 + k2
     return j0, j1, j2
 
@@ -343,7 +350,7 @@ def region_cost(theta, p, order):
 
 @njit
 def region_grid(p, tab, k0, m, out):
-    """Grid values of :func:`region_cost` from the rows of :func:`region_table` (bit for bit)."""
+    """Grid values of :func:`region_cost` from the rows of ``finite_foot.region_table``."""
     if int(p[_FAM]) != P.OPTIMAL:
         for i in range(m):
             out[i] = _polynomial_value((k0 + i) * GRID_STEP, p)
@@ -364,25 +371,6 @@ def _unit_response(p, tab, k0, m):
     """
     pulled = (p[4] != 0.0 or (p[_LAT] != 0.0 and p[13] != 0.0)) and p[_TR] > 0.0
     return PR.unit_grid_response(tab, G_ROW, k0, m if pulled else 0, p[_TR], _pc(p))
-
-
-def region_table() -> np.ndarray:
-    """The grid's table of :func:`region_grid` (built on first use, read-only).
-
-    :func:`lipsl.step.capture_cost.capture_table` with two more rows from ``G_ROW``: the
-    series ``g/2, g'/2`` of the pull's response at ``Theta_k < 2``
-    (:func:`lipsl.swing.pull_response.series_rows`; NaN beyond).
-    """
-    if not _TABLE:
-        with _LOCK:
-            if not _TABLE:
-                base = capture_table()
-                tab = np.empty((G_ROW + 2, base.shape[1]))
-                tab[:G_ROW] = base
-                PR.series_rows(base[0], tab[G_ROW], tab[G_ROW + 1])
-                tab.flags.writeable = False
-                _TABLE.append(tab)
-    return _TABLE[0]
 
 
 @njit
