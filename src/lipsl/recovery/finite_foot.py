@@ -21,6 +21,7 @@ sagittal step (the multi-step planner and the figures call it).
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 
@@ -31,6 +32,7 @@ from ..step.core import ACTIVE_RTOL, BIT
 from ..step.search import THETA_MAX, better, search
 from ..swing import polynomial as P
 from ..swing.forced import forced_peak_control, forced_swing_peak_hat
+from ..swing.pull_response import series_rows
 from . import region_cost as R
 from .capture_region import (
     breakpoints,
@@ -51,6 +53,7 @@ __all__ = [
     "STEP",
     "case_params",
     "minimize_step",
+    "region_table",
     "solve_row",
     "solve_step",
     "solve_steps",
@@ -202,7 +205,7 @@ def _infeasible_bits(p, status):
 def solve_step(p, th_min, th_max, out, tab, work):
     """Solve one case: ``p`` (length ``N_CASE``), duration bounds in Theta, row ``out``.
 
-    ``tab``: :func:`lipsl.step.capture_cost.capture_table`; ``work``: scratch of the grid.
+    ``tab``: :func:`region_table`; ``work``: scratch of the grid.
     """
     lateral = p[R._LAT] != 0.0
     xe_x, lo_x, hi_x = _window(p, 0, th_min, th_max)
@@ -250,7 +253,11 @@ def _solve_range(cases, th_min, th_max, out, start, stop, tab):
 
 @njit
 def solve_row(cases, th, out, tab, work):
-    """:func:`solve_step` of the single case ``cases[0]`` with ``th = (Theta_min, Theta_max)``."""
+    """:func:`solve_step` of the single case ``cases[0]`` with ``th = (Theta_min, Theta_max)``.
+
+    The row's derived constants are filled here (:func:`~lipsl.recovery.region_cost.prepare`).
+    """
+    R.prepare(cases[0])
     solve_step(cases[0], th[0], min(th[1], THETA_MAX), out[0], tab, work)
 
 
@@ -262,7 +269,7 @@ def solve_steps(cases: np.ndarray, th_min: np.ndarray, th_max: np.ndarray) -> np
     """
     n = cases.shape[0]
     out = np.empty((n, N_OUT))
-    tab = capture_table()
+    tab = region_table()
     run_blocks(lambda a, b: _solve_range(cases, th_min, th_max, out, a, b, tab), n)
     return out
 
@@ -276,23 +283,25 @@ def case_params(
     :data:`~lipsl.recovery.region_cost.PLANE` (arrays broadcast to ``n``); ``stance_x`` and
     ``stance_y`` the stance foot's CoP range ``(lo, hi)`` in each plane.
     """
-    p = np.empty((n, N_CASE))
+    q = np.empty((N_CASE, n))  # filled by rows (contiguous), then transposed once
     for i, v in enumerate(x):
-        p[:, i] = v
+        q[i] = v
     if y is None:
-        p[:, 9:18] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -np.inf, np.inf)
-        p[:, R._LAT] = 0.0
+        q[9:18] = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -np.inf, np.inf])[:, None]
+        q[R._LAT] = 0.0
         stance_y = (0.0, 0.0)
     else:
         for i, v in enumerate(y):
-            p[:, 9 + i] = v
-        p[:, R._LAT] = 1.0
-    p[:, R._TR] = theta_r
-    p[:, R._FAM] = P.FAMILY_CODES[family]
-    p[:, R._FREE] = 1.0 if touchdown == "free" else 0.0
+            q[9 + i] = v
+        q[R._LAT] = 1.0
+    q[R._TR] = theta_r
+    q[R._FAM] = P.FAMILY_CODES[family]
+    q[R._FREE] = 1.0 if touchdown == "free" else 0.0
     s0 = R.N_PARAMS
-    p[:, s0], p[:, s0 + 1] = stance_x
-    p[:, s0 + 2], p[:, s0 + 3] = stance_y
+    q[s0], q[s0 + 1] = stance_x
+    q[s0 + 2], q[s0 + 3] = stance_y
+    p = np.ascontiguousarray(q.T)
+    R.prepare_rows(p)
     return p
 
 
@@ -360,3 +369,26 @@ def peak_torque_hat(theta, x0, nu0, s0, sig0, x_land, alpha, theta_r, family, to
     return forced_peak_control(
         theta, x0, nu0, s0, sig0, x_land, alpha, theta_r, family=family, touchdown=touchdown
     )
+
+
+_TABLE: list = []
+_LOCK = threading.Lock()
+
+
+def region_table() -> np.ndarray:
+    """The grid table of :func:`~lipsl.recovery.region_cost.region_grid` (built once, read-only).
+
+    :func:`lipsl.step.capture_cost.capture_table` with two more rows from ``region_cost.G_ROW``: the
+    series ``g/2, g'/2`` of the pull's response at ``Theta_k < 2``
+    (:func:`lipsl.swing.pull_response.series_rows`; NaN beyond).
+    """
+    if not _TABLE:
+        with _LOCK:
+            if not _TABLE:
+                base = capture_table()
+                tab = np.empty((R.G_ROW + 2, base.shape[1]))
+                tab[: R.G_ROW] = base
+                series_rows(base[0], tab[R.G_ROW], tab[R.G_ROW + 1])
+                tab.flags.writeable = False
+                _TABLE.append(tab)
+    return _TABLE[0]

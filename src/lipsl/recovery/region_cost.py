@@ -34,11 +34,12 @@ from __future__ import annotations
 import math
 
 from ..model.compiled import njit
-from ..model.perturbation import effective_capture_point_hat, forced_pelvis_hat
-from ..step.capture_cost import capture_row
+from ..model.perturbation import effective_capture_point_hat, forced_pelvis_row
+from ..step.capture_cost import POLY_ROW, ROW, capture_row
 from ..step.search import FD_STEP, GRID_STEP, TIE_ATOL, central_differences
 from ..swing import kernels as K
 from ..swing import polynomial as P
+from ..swing import pull_response as PR
 from ..swing.forced import forced_swing_cost_hat
 from ..swing.pull_response import pull_constants, pull_response_row
 
@@ -47,6 +48,8 @@ __all__ = [
     "PARAMS",
     "PLANE",
     "plane_landing",
+    "prepare",
+    "prepare_rows",
     "region_cost",
     "region_grid",
     "region_value",
@@ -59,8 +62,13 @@ PLANE = ("x0", "nu0", "s0", "sig0", "alpha", "a", "b", "low", "high")
 #: code, free touchdown (0/1) and whether the y plane takes part (0/1).
 PARAMS = tuple(f"{n}_x" for n in PLANE) + tuple(f"{n}_y" for n in PLANE)
 PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
+#: Then constants derived from them once per case (:func:`prepare`): each plane's effective
+#: capture point and :func:`~lipsl.swing.pull_response.pull_constants` of ``theta_r``.
+PARAMS = (*PARAMS, "xi_eff_x", "xi_eff_y", "pull_c0", "pull_c1", "pull_c2", "pull_c3")
 N_PARAMS = len(PARAMS)
-_TR, _FAM, _FREE, _LAT = 18, 19, 20, 21
+_TR, _FAM, _FREE, _LAT, _XE, _PC = 18, 19, 20, 21, 22, 24
+#: First of the rows of :func:`lipsl.recovery.finite_foot.region_table` after ``capture_table``'s.
+G_ROW = ROW + POLY_ROW
 
 
 @njit
@@ -123,16 +131,16 @@ def _free_j(y, c, a, b, low, high, w11):
 
 
 @njit
-def _optimal_value(r, p, o, tr, free, xe):
+def _optimal_value(r, p, o, tr, free, xe, u):
     """``(J*, p_land)`` of one plane (family ``optimal``) from the row ``r`` (value only).
 
-    ``xe``: the plane's effective capture point (:func:`_xi_eff`). The same arithmetic as
-    :func:`_grid_plane` and as the value part of :func:`_optimal_plane`.
+    ``xe``: the plane's effective capture point (:func:`_xi_eff`); ``u``: :func:`_unit`. The
+    same arithmetic as :func:`_grid_plane` and as the value part of :func:`_optimal_plane`.
     """
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     y, dy = K.unforced_from_basis(r[0], x0, nu0, s0, sig0, r[1], r[2], r[4], r[5], r[6], r[7])
     if alpha != 0.0:
-        yd, dyd = pull_response_row(r[0], r[1], r[2], r[3], alpha, tr, pull_constants(tr))
+        yd, dyd = _scaled(u, alpha, tr)
         y += yd
         dy += dyd
     c = xe * r[3]
@@ -142,20 +150,20 @@ def _optimal_value(r, p, o, tr, free, xe):
 
 
 @njit
-def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled):
+def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
+    """One plane's grid values; ``pulled``: plus ``alpha`` times the unit response ``yd``."""
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    a, b, low, high, tr = p[o + 5], p[o + 6], p[o + 7], p[o + 8], p[_TR]
+    a, b, low, high = p[o + 5], p[o + 6], p[o + 7], p[o + 8]
     t0, t1, t2, t3, t4, t5 = tab[0], tab[1], tab[2], tab[3], tab[4], tab[5]
     t6, t7, t8, t9, t10, t11 = tab[6], tab[7], tab[8], tab[9], tab[10], tab[11]
-    pc = pull_constants(tr)
+    y_d, dy_d = yd[0], yd[1]
     for i in range(m):
         k = k0 + i
         y, dy = K.unforced_from_basis(t0[k], x0, nu0, s0, sig0, t1[k], t2[k], t4[k], t5[k],
                                       t6[k], t7[k])  # fmt: skip
-        if pulled:
-            yd, dyd = pull_response_row(t0[k], t1[k], t2[k], t3[k], alpha, tr, pc)
-            y += yd
-            dy += dyd
+        if pulled:  # alpha (1 x) = alpha x: the response to the pull alpha, bit for bit
+            y += alpha * y_d[i]
+            dy += alpha * dy_d[i]
         if free:
             j = _free_j(y, xe * t3[k], a, b, low, high, t8[k])[0]
         else:
@@ -164,43 +172,59 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled):
 
 
 @njit
-def _grid_plane(p, o, tab, k0, m, free, xe, out, add):
-    """:func:`_optimal_value` on the grid rows (the flags fixed per loop: SIMD where no pull)."""
-    pulled = p[o + 4] != 0.0
+def _grid_plane(p, o, tab, k0, m, free, xe, out, add, yd):
+    """:func:`_optimal_value` on the grid rows (the flags fixed per loop: SIMD).
+
+    ``yd``: the response to a unit pull on the grid (:func:`_unit_response`). A pull over
+    before lift-off (``theta_r = 0``) has a zero response: the loop without it.
+    """
+    pulled = p[o + 4] != 0.0 and p[_TR] > 0.0
     if add:
         if free:
             if pulled:
-                _grid_loop(p, o, tab, k0, m, xe, out, True, True, True)
+                _grid_loop(p, o, tab, k0, m, xe, out, True, True, True, yd)
             else:
-                _grid_loop(p, o, tab, k0, m, xe, out, True, True, False)
+                _grid_loop(p, o, tab, k0, m, xe, out, True, True, False, yd)
         elif pulled:
-            _grid_loop(p, o, tab, k0, m, xe, out, True, False, True)
+            _grid_loop(p, o, tab, k0, m, xe, out, True, False, True, yd)
         else:
-            _grid_loop(p, o, tab, k0, m, xe, out, True, False, False)
+            _grid_loop(p, o, tab, k0, m, xe, out, True, False, False, yd)
     elif free:
         if pulled:
-            _grid_loop(p, o, tab, k0, m, xe, out, False, True, True)
+            _grid_loop(p, o, tab, k0, m, xe, out, False, True, True, yd)
         else:
-            _grid_loop(p, o, tab, k0, m, xe, out, False, True, False)
+            _grid_loop(p, o, tab, k0, m, xe, out, False, True, False, yd)
     elif pulled:
-        _grid_loop(p, o, tab, k0, m, xe, out, False, False, True)
+        _grid_loop(p, o, tab, k0, m, xe, out, False, False, True, yd)
     else:
-        _grid_loop(p, o, tab, k0, m, xe, out, False, False, False)
+        _grid_loop(p, o, tab, k0, m, xe, out, False, False, False, yd)
 
 
 @njit
-def _optimal_plane(r, p, o, tr, free):
+def _unit(r, p):
+    """The response ``(y_d, y_d')`` to a unit pull at the row ``r``, for both planes."""
+    return pull_response_row(r[0], r[1], r[2], r[3], 1.0, p[_TR], _pc(p))
+
+
+@njit
+def _scaled(u, alpha, tr):
+    """``alpha u``: :func:`pull_response_row` of ``alpha``, bit for bit (0.5 factors exact)."""
+    return (alpha * u[0], alpha * u[1]) if alpha != 0.0 and tr > 0.0 else (0.0, 0.0)
+
+
+@njit
+def _optimal_plane(r, p, o, tr, free, u):
     """``(J*, J*', J*'', p_land)`` of one plane (family ``optimal``) from the row ``r``."""
     theta, cs, sn, big_e = r[0], r[1], r[2], r[3]
     w11, w12, w22, det = r[8], r[9], r[10], r[11]
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
     y, dy = K.unforced_from_basis(theta, x0, nu0, s0, sig0, cs, sn, r[4], r[5], r[6], r[7])
-    yd, dyd = pull_response_row(theta, cs, sn, big_e, alpha, tr, pull_constants(tr))
+    yd, dyd = _scaled(u, alpha, tr)
     y += yd
     dy += dyd
-    c = effective_capture_point_hat(x0, nu0, alpha, tr) * big_e
-    xp, dxp = forced_pelvis_hat(theta, x0, nu0, alpha, tr)
+    c = _xi_eff(p, o) * big_e
+    xp, dxp = forced_pelvis_row(theta, big_e, x0, nu0, alpha, tr, p[_PC + 1])
     y2, y3 = xp - y, dxp - dy
     if free:
         xc0, xc1, xc2, ok = _clip_jet(y, dy, y2, c, *lim)
@@ -227,7 +251,7 @@ def _optimal_plane(r, p, o, tr, free):
 def _polynomial_plane(theta, p, o, tr, family, free):
     """``J*`` of one plane (polynomial family) and its landing point (no derivatives)."""
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    c = effective_capture_point_hat(x0, nu0, alpha, tr) * math.exp(theta)
+    c = _xi_eff(p, o) * math.exp(theta)
     lo = max(c - p[o + 5], p[o + 7])
     hi = min(c + p[o + 6], p[o + 8])
     if lo > hi + _slack(hi, c):
@@ -253,26 +277,47 @@ def plane_landing(theta, p, o):
     family, free, tr = int(p[_FAM]), p[_FREE] != 0.0, p[_TR]
     if family != P.OPTIMAL:
         return _polynomial_plane(theta, p, o, tr, family, free)
-    return _optimal_value(capture_row(theta), p, o, tr, free, _xi_eff(p, o))
+    r = capture_row(theta)
+    return _optimal_value(r, p, o, tr, free, _xi_eff(p, o), _unit(r, p))
 
 
 @njit
 def _xi_eff(p, o):
     """Effective capture point at lift-off of the plane starting at ``p[o]`` [m]."""
-    return effective_capture_point_hat(p[o], p[o + 1], p[o + 4], p[_TR])
+    return p[_XE + o // 9]
+
+
+@njit
+def _pc(p):
+    return p[_PC], p[_PC + 1], p[_PC + 2], p[_PC + 3]
+
+
+@njit
+def prepare(p):
+    """Fill the derived constants of the case ``p`` (:data:`PARAMS`) from the others."""
+    for c, o in ((0, 0), (1, 9)):
+        p[_XE + c] = effective_capture_point_hat(p[o], p[o + 1], p[o + 4], p[_TR])
+    p[_PC], p[_PC + 1], p[_PC + 2], p[_PC + 3] = pull_constants(p[_TR])
+
+
+@njit
+def prepare_rows(cases):
+    """:func:`prepare` of every row of ``cases``."""
+    for i in range(cases.shape[0]):
+        prepare(cases[i])
 
 
 @njit
 def _optimal_total(r, p, order, xe_x, xe_y):
-    tr, free = p[_TR], p[_FREE] != 0.0
+    tr, free, u = p[_TR], p[_FREE] != 0.0, _unit(r, p)
     if order == 0:
-        j = _optimal_value(r, p, 0, tr, free, xe_x)[0]
+        j = _optimal_value(r, p, 0, tr, free, xe_x, u)[0]
         if p[_LAT] != 0.0:
-            j += _optimal_value(r, p, 9, tr, free, xe_y)[0]
+            j += _optimal_value(r, p, 9, tr, free, xe_y, u)[0]
         return j, 0.0, 0.0
-    j0, j1, j2, _ = _optimal_plane(r, p, 0, tr, free)
+    j0, j1, j2, _ = _optimal_plane(r, p, 0, tr, free, u)
     if p[_LAT] != 0.0:
-        k0, k1, k2, _ = _optimal_plane(r, p, 9, tr, free)
+        k0, k1, k2, _ = _optimal_plane(r, p, 9, tr, free, u)
         j0, j1, j2 = j0 + k0, j1 + k1, j2 + k2
     return j0, j1, j2
 
@@ -305,15 +350,27 @@ def region_cost(theta, p, order):
 
 @njit
 def region_grid(p, tab, k0, m, out):
-    """Grid values of :func:`region_cost` from the rows of ``capture_table`` (bit for bit)."""
+    """Grid values of :func:`region_cost` from the rows of ``finite_foot.region_table``."""
     if int(p[_FAM]) != P.OPTIMAL:
         for i in range(m):
             out[i] = _polynomial_value((k0 + i) * GRID_STEP, p)
         return
     free = p[_FREE] != 0.0
-    _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False)
+    yd = _unit_response(p, tab, k0, m)
+    _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False, yd)
     if p[_LAT] != 0.0:
-        _grid_plane(p, 9, tab, k0, m, free, _xi_eff(p, 9), out, True)
+        _grid_plane(p, 9, tab, k0, m, free, _xi_eff(p, 9), out, True, yd)
+
+
+@njit
+def _unit_response(p, tab, k0, m):
+    """``(y_d, y_d')`` of a unit pull on the grid, for both planes (empty: no pull).
+
+    Each plane's is ``alpha`` times it, bit for bit (every branch of the response is
+    ``alpha`` times a product, its factors 0.5 exact).
+    """
+    pulled = (p[4] != 0.0 or (p[_LAT] != 0.0 and p[13] != 0.0)) and p[_TR] > 0.0
+    return PR.unit_grid_response(tab, G_ROW, k0, m if pulled else 0, p[_TR], _pc(p))
 
 
 @njit
