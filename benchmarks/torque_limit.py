@@ -96,6 +96,16 @@ def torque_limit_rows(n_batch: int, n_single: int, repeat: int) -> None:
         fn()
         t = per_call(fn, n_single)
         print(f"{name:52s} {t * 1e6:10.1f} {t / core:8.1f}")
+    # a 3D bound (one per plane) and two steps under a bound (tens of ms: fewer calls)
+    for name, kw, n in (
+        ("torque limit 3D (vy0 -0.2, swing_y0 -0.2)",
+         dict(v0=0.4, vy0=-0.2, swing_y0=-0.2, max_torque=10.0), n_single),
+        ("torque limit, two steps (v0 1, l 0.45, 40 N m)",
+         dict(v0=1.0, max_step_length=0.45, max_steps=2, max_torque=40.0), 5),
+    ):  # fmt: skip
+        lipsl.predict(**kw)
+        t = per_call(lambda kw=kw: lipsl.predict(**kw), n)
+        print(f"{name:52s} {t * 1e6:10.1f} {t / core:8.1f}")
     head = f"batch ({n_batch:,} random cases)"
     print(f"{head:52s} {'cases/s':>10s} {'x core':>8s}")
     for name, t in (
