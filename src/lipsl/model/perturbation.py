@@ -42,6 +42,8 @@ __all__ = [
     "forced_pelvis",
     "forced_pelvis_hat",
     "forced_pelvis_row",
+    "forced_pelvis_terms",
+    "pelvis_pull_terms",
     "pull_liftoff",
     "pull_liftoff_hat",
 ]
@@ -143,20 +145,37 @@ def forced_pelvis_row(theta, ep, x0, nu0, alpha, theta_r, sh_r):
     For callers that hold both already (a row of the duration grid's table, the constants
     of a case): the same arithmetic, bit for bit, without their transcendental functions.
     """
-    em = 1.0 / ep
+    q = pelvis_pull_terms(theta, theta_r) if alpha != 0.0 and theta_r > 0.0 else (0.0, 0.0)
+    return forced_pelvis_terms(theta, ep, 1.0 / ep, x0, nu0, alpha, theta_r, sh_r, q)
+
+
+@njit
+def pelvis_pull_terms(theta, theta_r):
+    """The state-independent part of the pull in :func:`forced_pelvis_row` at ``theta``.
+
+    ``(sinh(theta/2), sinh theta)`` while the pull acts, ``(sinh m, cosh m)`` with
+    ``m = theta - Theta_r/2`` after it: shared by every plane pulled at the same ``theta``.
+    """
+    if theta <= theta_r:
+        return math.sinh(0.5 * theta), math.sinh(theta)
+    mid = theta - 0.5 * theta_r
+    return math.sinh(mid), math.cosh(mid)
+
+
+@njit
+def forced_pelvis_terms(theta, ep, em, x0, nu0, alpha, theta_r, sh_r, q):
+    """:func:`forced_pelvis_row` from ``em = 1/ep`` and ``q = pelvis_pull_terms(theta, .)``."""
     big_p = 0.5 * (x0 + nu0)
     big_n = 0.5 * (x0 - nu0)
     x = big_p * ep + big_n * em
     dx = big_p * ep - big_n * em
     if alpha != 0.0 and theta_r > 0.0:
         if theta <= theta_r:
-            h = math.sinh(0.5 * theta)
-            x += 2.0 * alpha * h * h
-            dx += alpha * math.sinh(theta)
+            x += 2.0 * alpha * q[0] * q[0]
+            dx += alpha * q[1]
         else:
-            mid = theta - 0.5 * theta_r
-            x += 2.0 * alpha * math.sinh(mid) * sh_r
-            dx += 2.0 * alpha * math.cosh(mid) * sh_r
+            x += 2.0 * alpha * q[0] * sh_r
+            dx += 2.0 * alpha * q[1] * sh_r
     return x, dx
 
 

@@ -21,18 +21,16 @@ sagittal step (the multi-step planner and the figures call it).
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 
 from ..model.compiled import njit, run_blocks
 from ..model.perturbation import effective_capture_point_hat
-from ..step.capture_cost import capture_table
+from ..step.capture_cost import capture_row
 from ..step.core import ACTIVE_RTOL, BIT
 from ..step.search import THETA_MAX, better, search
 from ..swing import polynomial as P
 from ..swing.forced import forced_peak_control, forced_swing_peak_hat
-from ..swing.pull_response import series_rows
 from . import region_cost as R
 from .capture_region import (
     breakpoints,
@@ -41,6 +39,7 @@ from .capture_region import (
     landing_label,
     theta_cap,
 )
+from .region_table import region_table
 
 __all__ = [
     "N_OUT",
@@ -135,20 +134,24 @@ def _split_points(p, lo, hi, lateral, out):
 def _finish(p, theta, out):
     """Landing points, capture landings, intervals, plane costs and peaks at ``theta``."""
     family, free, tr = int(p[R._FAM]), p[R._FREE] != 0.0, p[R._TR]
-    e = math.exp(theta)
+    r = capture_row(theta)  # family optimal: one row and pull response for both planes
+    u = R.unit_row(r, p) if family == P.OPTIMAL else (0.0, 0.0)
     out[1] = theta
     for o, c in ((0, 0), (9, 1)):
         if o == 9 and p[R._LAT] == 0.0:
             out[3], out[5], out[7], out[13] = 0.0, 0.0, 0.0, 0.0
             out[10], out[11] = -p[o + 5], p[o + 6]
             break
-        j, land = R.plane_landing(theta, p, o)
-        cap = out[16 + c] * e
-        out[2 + c], out[4 + c], out[6 + c] = j, land, cap
+        if family == P.OPTIMAL:
+            j, land, peak = R.landing_peak(r, p, o, u)
+        else:
+            j, land = R.plane_landing(theta, p, o)
+            x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
+            peak = forced_swing_peak_hat(theta, x0, nu0, s0, sig0, land, alpha, tr, family, free)
+        cap = out[16 + c] * r[3]
+        out[2 + c], out[4 + c], out[6 + c], out[12 + c] = j, land, cap, peak
         out[8 + 2 * c] = max(cap - p[o + 5], p[o + 7])
         out[9 + 2 * c] = min(cap + p[o + 6], p[o + 8])
-        x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-        out[12 + c] = forced_swing_peak_hat(theta, x0, nu0, s0, sig0, land, alpha, tr, family, free)
 
 
 @njit
@@ -369,26 +372,3 @@ def peak_torque_hat(theta, x0, nu0, s0, sig0, x_land, alpha, theta_r, family, to
     return forced_peak_control(
         theta, x0, nu0, s0, sig0, x_land, alpha, theta_r, family=family, touchdown=touchdown
     )
-
-
-_TABLE: list = []
-_LOCK = threading.Lock()
-
-
-def region_table() -> np.ndarray:
-    """The grid table of :func:`~lipsl.recovery.region_cost.region_grid` (built once, read-only).
-
-    :func:`lipsl.step.capture_cost.capture_table` with two more rows from ``region_cost.G_ROW``: the
-    series ``g/2, g'/2`` of the pull's response at ``Theta_k < 2``
-    (:func:`lipsl.swing.pull_response.series_rows`; NaN beyond).
-    """
-    if not _TABLE:
-        with _LOCK:
-            if not _TABLE:
-                base = capture_table()
-                tab = np.empty((R.G_ROW + 2, base.shape[1]))
-                tab[: R.G_ROW] = base
-                series_rows(base[0], tab[R.G_ROW], tab[R.G_ROW + 1])
-                tab.flags.writeable = False
-                _TABLE.append(tab)
-    return _TABLE[0]

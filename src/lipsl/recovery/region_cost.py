@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 
 from ..model.compiled import njit
-from ..model.perturbation import effective_capture_point_hat, forced_pelvis_row
+from ..model.perturbation import effective_capture_point_hat
 from ..step.capture_cost import POLY_ROW, ROW, capture_row
 from ..step.search import FD_STEP, GRID_STEP, TIE_ATOL, central_differences
 from ..swing import kernels as K
@@ -42,18 +42,22 @@ from ..swing import polynomial as P
 from ..swing import pull_response as PR
 from ..swing.forced import forced_swing_cost_hat
 from ..swing.pull_response import pull_constants, pull_response_row
+from .region_jets import optimal_plane, shared_jets, slack
 
 __all__ = [
     "N_PARAMS",
+    "landing_peak",
     "PARAMS",
     "PLANE",
     "plane_landing",
     "prepare",
     "prepare_rows",
+    "ratio_gain",
     "region_cost",
     "region_grid",
     "region_value",
     "tie_scale",
+    "unit_row",
 ]
 
 #: Per plane: lift-off state, residual pull, reach below/above c(T), leg limits [m].
@@ -67,57 +71,31 @@ PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
 PARAMS = (*PARAMS, "xi_eff_x", "xi_eff_y", "pull_c0", "pull_c1", "pull_c2", "pull_c3")
 N_PARAMS = len(PARAMS)
 _TR, _FAM, _FREE, _LAT, _XE, _PC = 18, 19, 20, 21, 22, 24
-#: First of the rows of :func:`lipsl.recovery.finite_foot.region_table` after ``capture_table``'s.
+#: First of the rows of :func:`lipsl.recovery.finite_foot.region_table` after ``capture_table``'s:
+#: the pull's series (two rows), then :func:`ratio_gain` (two rows).
 G_ROW = ROW + POLY_ROW
 
 
 @njit
-def _mul(a0, a1, a2, b0, b1, b2):
-    return a0 * b0, a1 * b0 + a0 * b1, a2 * b0 + 2.0 * a1 * b1 + a0 * b2
+def _zero_j(y, dy, c, a, b, low, high, w22, ratio, gain):
+    """``(J*, p_land)`` from the free response, zero touchdown velocity (branch-free).
 
-
-@njit
-def _div(a0, a1, a2, b0, b1, b2):
-    q0 = a0 / b0
-    q1 = (a1 - q0 * b1) / b0
-    return q0, q1, (a2 - 2.0 * q1 * b1 - q0 * b2) / b0
-
-
-@njit
-def _clip_jet(x0, x1, x2, c, a, b, low, high):
-    """``clip(x, lo, hi)`` as a jet, the bounds ``max(c - a, L1)``, ``min(c + b, L2)``."""
-    if c - a >= low:
-        lo0, lo1 = c - a, c
-    else:
-        lo0, lo1 = low, 0.0
-    if c + b <= high:
-        hi0, hi1 = c + b, c
-    else:
-        hi0, hi1 = high, 0.0
-    if lo0 > hi0 + _slack(hi0, c):
-        return math.inf, 0.0, 0.0, False
-    if x0 < lo0:
-        return lo0, lo1, lo1, True
-    if x0 > hi0:
-        return hi0, hi1, hi1, True
-    return x0, x1, x2, True
-
-
-@njit
-def _slack(h, c):
-    return 1e-12 * max(1.0, abs(h), abs(c))
-
-
-@njit
-def _zero_j(y, dy, c, a, b, low, high, w12, w22, det):
-    """``(J*, p_land)`` from the free response, zero touchdown velocity (branch-free)."""
+    ``ratio = W12 / W22`` and ``gain = W22 / det`` (:func:`ratio_gain`: state-independent,
+    tabulated on the grid, shared by the planes).
+    """
     lo = max(c - a, low)
     hi = min(c + b, high)
-    m0 = w12 / w22 * dy
+    m0 = ratio * dy
     xc = min(max(y - m0, lo), hi)
     e = (xc - y) + m0
-    j = dy * dy / w22 + w22 / det * (e * e)
-    return (math.inf if lo > hi + _slack(hi, c) else j), xc
+    j = dy * dy / w22 + gain * (e * e)
+    return (math.inf if lo > hi + slack(hi, c) else j), xc
+
+
+@njit
+def ratio_gain(w12, w22, det):
+    """``(W12 / W22, W22 / det)`` of a Gramian: the factors of :func:`_zero_j`."""
+    return w12 / w22, w22 / det
 
 
 @njit
@@ -127,26 +105,55 @@ def _free_j(y, c, a, b, low, high, w11):
     hi = min(c + b, high)
     xc = min(max(y, lo), hi)
     e = xc - y
-    return (math.inf if lo > hi + _slack(hi, c) else e * e / w11), xc
+    return (math.inf if lo > hi + slack(hi, c) else e * e / w11), xc
 
 
 @njit
 def _optimal_value(r, p, o, tr, free, xe, u):
     """``(J*, p_land)`` of one plane (family ``optimal``) from the row ``r`` (value only).
 
-    ``xe``: the plane's effective capture point (:func:`_xi_eff`); ``u``: :func:`_unit`. The
+    ``xe``: the plane's effective capture point (:func:`_xi_eff`); ``u``: :func:`unit_row`. The
     same arithmetic as :func:`_grid_plane` and as the value part of :func:`_optimal_plane`.
     """
+    j, xc, _, _ = _value_landing(r, p, o, tr, free, xe, u)
+    return j, xc
+
+
+@njit
+def _value_landing(r, p, o, tr, free, xe, u):
+    """:func:`_optimal_value` and the torque-free response without the pull ``(y, y')``."""
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    y, dy = K.unforced_from_basis(r[0], x0, nu0, s0, sig0, r[1], r[2], r[4], r[5], r[6], r[7])
+    y0, dy0 = K.unforced_from_basis(r[0], x0, nu0, s0, sig0, r[1], r[2], r[4], r[5], r[6], r[7])
+    y, dy = y0, dy0
     if alpha != 0.0:
         yd, dyd = _scaled(u, alpha, tr)
         y += yd
         dy += dyd
     c = xe * r[3]
+    lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
     if free:
-        return _free_j(y, c, p[o + 5], p[o + 6], p[o + 7], p[o + 8], r[8])
-    return _zero_j(y, dy, c, p[o + 5], p[o + 6], p[o + 7], p[o + 8], r[9], r[10], r[11])
+        j, xc = _free_j(y, c, *lim, r[8])
+    else:
+        j, xc = _zero_j(y, dy, c, *lim, r[10], *ratio_gain(r[9], r[10], r[11]))
+    return j, xc, y0, dy0
+
+
+@njit
+def landing_peak(r, p, o, u):
+    """``(J*, p_land, peak |u|)`` of one plane (family ``optimal``) from the row ``r``.
+
+    ``u``: :func:`unit_row` of ``r``. The peak of the chosen swing as
+    :func:`lipsl.swing.forced.forced_swing_peak_hat` computes it, from the same row (bit for
+    bit: the same free response, Gramian and multipliers).
+    """
+    tr, free = p[_TR], p[_FREE] != 0.0
+    j, xc, y, dy = _value_landing(r, p, o, tr, free, _xi_eff(p, o), u)
+    alpha = p[o + 4]
+    if alpha != 0.0 and tr > 0.0:
+        y += alpha * u[0]
+        dy += alpha * u[1]
+    lam1, lam2, _ = K.multipliers_w(r[8], r[9], r[10], r[11], xc - y, -dy, free)
+    return j, xc, K.sinusoid_peak(lam1, lam2, r[0])
 
 
 @njit
@@ -155,7 +162,8 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     a, b, low, high = p[o + 5], p[o + 6], p[o + 7], p[o + 8]
     t0, t1, t2, t3, t4, t5 = tab[0], tab[1], tab[2], tab[3], tab[4], tab[5]
-    t6, t7, t8, t9, t10, t11 = tab[6], tab[7], tab[8], tab[9], tab[10], tab[11]
+    t6, t7, t8, t10 = tab[6], tab[7], tab[8], tab[10]
+    t_ratio, t_gain = tab[G_ROW + 2], tab[G_ROW + 3]
     y_d, dy_d = yd[0], yd[1]
     for i in range(m):
         k = k0 + i
@@ -167,7 +175,7 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
         if free:
             j = _free_j(y, xe * t3[k], a, b, low, high, t8[k])[0]
         else:
-            j = _zero_j(y, dy, xe * t3[k], a, b, low, high, t9[k], t10[k], t11[k])[0]
+            j = _zero_j(y, dy, xe * t3[k], a, b, low, high, t10[k], t_ratio[k], t_gain[k])[0]
         out[i] = out[i] + j if add else j
 
 
@@ -201,7 +209,7 @@ def _grid_plane(p, o, tab, k0, m, free, xe, out, add, yd):
 
 
 @njit
-def _unit(r, p):
+def unit_row(r, p):
     """The response ``(y_d, y_d')`` to a unit pull at the row ``r``, for both planes."""
     return pull_response_row(r[0], r[1], r[2], r[3], 1.0, p[_TR], _pc(p))
 
@@ -213,48 +221,13 @@ def _scaled(u, alpha, tr):
 
 
 @njit
-def _optimal_plane(r, p, o, tr, free, u):
-    """``(J*, J*', J*'', p_land)`` of one plane (family ``optimal``) from the row ``r``."""
-    theta, cs, sn, big_e = r[0], r[1], r[2], r[3]
-    w11, w12, w22, det = r[8], r[9], r[10], r[11]
-    x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
-    lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
-    y, dy = K.unforced_from_basis(theta, x0, nu0, s0, sig0, cs, sn, r[4], r[5], r[6], r[7])
-    yd, dyd = _scaled(u, alpha, tr)
-    y += yd
-    dy += dyd
-    c = _xi_eff(p, o) * big_e
-    xp, dxp = forced_pelvis_row(theta, big_e, x0, nu0, alpha, tr, p[_PC + 1])
-    y2, y3 = xp - y, dxp - dy
-    if free:
-        xc0, xc1, xc2, ok = _clip_jet(y, dy, y2, c, *lim)
-        if not ok:
-            return math.inf, 0.0, 0.0, math.nan
-        e0, e1, e2 = xc0 - y, xc1 - dy, xc2 - y2
-        j = _div(*_mul(e0, e1, e2, e0, e1, e2), w11, sn * sn, 2.0 * sn * cs)
-        return j[0], j[1], j[2], xc0
-    w22j = (w22, cs * cs, -2.0 * sn * cs)
-    r0, r1, r2 = _div(w12, sn * cs, cs * cs - sn * sn, *w22j)
-    m0, m1, m2 = _mul(r0, r1, r2, dy, y2, y3)
-    xc0, xc1, xc2, ok = _clip_jet(y - m0, dy - m1, y2 - m2, c, *lim)
-    if not ok:
-        return math.inf, 0.0, 0.0, math.nan
-    # e = (p - Y) + (W12/W22) Y', as in the Schur form of multipliers_w
-    e0, e1, e2 = (xc0 - y) + m0, (xc1 - dy) + m1, (xc2 - y2) + m2
-    g0, g1, g2 = _div(*w22j, det, w11, sn * sn)
-    a0, a1, a2 = _div(*_mul(dy, y2, y3, dy, y2, y3), *w22j)
-    b0, b1, b2 = _mul(g0, g1, g2, *_mul(e0, e1, e2, e0, e1, e2))
-    return a0 + b0, a1 + b1, a2 + b2, xc0
-
-
-@njit
 def _polynomial_plane(theta, p, o, tr, family, free):
     """``J*`` of one plane (polynomial family) and its landing point (no derivatives)."""
     x0, nu0, s0, sig0, alpha = p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4]
     c = _xi_eff(p, o) * math.exp(theta)
     lo = max(c - p[o + 5], p[o + 7])
     hi = min(c + p[o + 6], p[o + 8])
-    if lo > hi + _slack(hi, c):
+    if lo > hi + slack(hi, c):
         return math.inf, math.nan
     j0 = forced_swing_cost_hat(theta, x0, nu0, s0, sig0, c, alpha, tr, family, free)
     if lo >= hi or (lo == c and hi == c):
@@ -278,7 +251,7 @@ def plane_landing(theta, p, o):
     if family != P.OPTIMAL:
         return _polynomial_plane(theta, p, o, tr, family, free)
     r = capture_row(theta)
-    return _optimal_value(r, p, o, tr, free, _xi_eff(p, o), _unit(r, p))
+    return _optimal_value(r, p, o, tr, free, _xi_eff(p, o), unit_row(r, p))
 
 
 @njit
@@ -309,17 +282,28 @@ def prepare_rows(cases):
 
 @njit
 def _optimal_total(r, p, order, xe_x, xe_y):
-    tr, free, u = p[_TR], p[_FREE] != 0.0, _unit(r, p)
+    tr, free, u = p[_TR], p[_FREE] != 0.0, unit_row(r, p)
     if order == 0:
         j = _optimal_value(r, p, 0, tr, free, xe_x, u)[0]
         if p[_LAT] != 0.0:
             j += _optimal_value(r, p, 9, tr, free, xe_y, u)[0]
         return j, 0.0, 0.0
-    j0, j1, j2, _ = _optimal_plane(r, p, 0, tr, free, u)
-    if p[_LAT] != 0.0:
-        k0, k1, k2, _ = _optimal_plane(r, p, 9, tr, free, u)
+    lat = p[_LAT] != 0.0
+    sh = shared_jets(r, tr, tr > 0.0 and (p[4] != 0.0 or (lat and p[13] != 0.0)))
+    j0, j1, j2, _ = _jets(r, p, 0, tr, free, u, xe_x, sh)
+    if lat:
+        k0, k1, k2, _ = _jets(r, p, 9, tr, free, u, xe_y, sh)
         j0, j1, j2 = j0 + k0, j1 + k1, j2 + k2
     return j0, j1, j2
+
+
+@njit
+def _jets(r, p, o, tr, free, u, xe, sh):
+    """:func:`~lipsl.recovery.region_jets.optimal_plane` of the plane starting at ``p[o]``."""
+    st = (p[o], p[o + 1], p[o + 2], p[o + 3], p[o + 4])
+    lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
+    yd = _scaled(u, p[o + 4], tr)
+    return optimal_plane(r, st, lim, xe, tr, p[_PC + 1], free, yd, sh)
 
 
 @njit
