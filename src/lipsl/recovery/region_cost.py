@@ -42,7 +42,7 @@ from ..swing import polynomial as P
 from ..swing import pull_response as PR
 from ..swing.forced import forced_swing_cost_hat
 from ..swing.pull_response import pull_constants, pull_response_row
-from .region_jets import optimal_plane, shared_jets, slack
+from .region_jets import free_j, optimal_plane, ratio_gain, shared_jets, slack, zero_j
 
 __all__ = [
     "N_PARAMS",
@@ -77,38 +77,6 @@ G_ROW = ROW + POLY_ROW
 
 
 @njit
-def _zero_j(y, dy, c, a, b, low, high, w22, ratio, gain):
-    """``(J*, p_land)`` from the free response, zero touchdown velocity (branch-free).
-
-    ``ratio = W12 / W22`` and ``gain = W22 / det`` (:func:`ratio_gain`: state-independent,
-    tabulated on the grid, shared by the planes).
-    """
-    lo = max(c - a, low)
-    hi = min(c + b, high)
-    m0 = ratio * dy
-    xc = min(max(y - m0, lo), hi)
-    e = (xc - y) + m0
-    j = dy * dy / w22 + gain * (e * e)
-    return (math.inf if lo > hi + slack(hi, c) else j), xc
-
-
-@njit
-def ratio_gain(w12, w22, det):
-    """``(W12 / W22, W22 / det)`` of a Gramian: the factors of :func:`_zero_j`."""
-    return w12 / w22, w22 / det
-
-
-@njit
-def _free_j(y, c, a, b, low, high, w11):
-    """``(J*, p_land)`` from the free response, free touchdown velocity (branch-free)."""
-    lo = max(c - a, low)
-    hi = min(c + b, high)
-    xc = min(max(y, lo), hi)
-    e = xc - y
-    return (math.inf if lo > hi + slack(hi, c) else e * e / w11), xc
-
-
-@njit
 def _optimal_value(r, p, o, tr, free, xe, u):
     """``(J*, p_land)`` of one plane (family ``optimal``) from the row ``r`` (value only).
 
@@ -132,9 +100,9 @@ def _value_landing(r, p, o, tr, free, xe, u):
     c = xe * r[3]
     lim = (p[o + 5], p[o + 6], p[o + 7], p[o + 8])
     if free:
-        j, xc = _free_j(y, c, *lim, r[8])
+        j, xc = free_j(y, c, *lim, r[8])
     else:
-        j, xc = _zero_j(y, dy, c, *lim, r[10], *ratio_gain(r[9], r[10], r[11]))
+        j, xc = zero_j(y, dy, c, *lim, r[10], *ratio_gain(r[9], r[10], r[11]))
     return j, xc, y0, dy0
 
 
@@ -173,9 +141,9 @@ def _grid_loop(p, o, tab, k0, m, xe, out, add, free, pulled, yd):
             y += alpha * y_d[i]
             dy += alpha * dy_d[i]
         if free:
-            j = _free_j(y, xe * t3[k], a, b, low, high, t8[k])[0]
+            j = free_j(y, xe * t3[k], a, b, low, high, t8[k])[0]
         else:
-            j = _zero_j(y, dy, xe * t3[k], a, b, low, high, t10[k], t_ratio[k], t_gain[k])[0]
+            j = zero_j(y, dy, xe * t3[k], a, b, low, high, t10[k], t_ratio[k], t_gain[k])[0]
         out[i] = out[i] + j if add else j
 
 
@@ -341,9 +309,61 @@ def region_grid(p, tab, k0, m, out):
         return
     free = p[_FREE] != 0.0
     yd = _unit_response(p, tab, k0, m)
-    _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False, yd)
-    if p[_LAT] != 0.0:
-        _grid_plane(p, 9, tab, k0, m, free, _xi_eff(p, 9), out, True, yd)
+    if p[_LAT] == 0.0:
+        _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False, yd)
+    elif yd[0].size == 0:
+        _grid_both(p, tab, k0, m, out, free, False, yd)
+    else:
+        _grid_both(p, tab, k0, m, out, free, True, yd)
+
+
+@njit
+def _grid_both(p, tab, k0, m, out, free, pulled, yd):
+    """Both planes' grid values in one loop (the table read once).
+
+    ``pulled``: a unit response ``yd`` is added in both planes, ``alpha`` times it.
+
+    A plane without a pull adds ``0 y_d = +-0`` (finite: ``Theta <= THETA_MAX``), which can
+    only flip the sign of a zero ``y`` or ``y'``, and ``J*`` does not see that sign: grid
+    values bit for bit those of one plane at a time.
+    """
+    if free:
+        if pulled:
+            _loop_both(p, tab, k0, m, out, True, True, yd)
+        else:
+            _loop_both(p, tab, k0, m, out, True, False, yd)
+    elif pulled:
+        _loop_both(p, tab, k0, m, out, False, True, yd)
+    else:
+        _loop_both(p, tab, k0, m, out, False, False, yd)
+
+
+@njit
+def _loop_both(p, tab, k0, m, out, free, pulled, yd):
+    qx = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], _xi_eff(p, 0))
+    qy = (p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17], _xi_eff(p, 9))
+    t = (tab[0], tab[1], tab[2], tab[3], tab[4], tab[5], tab[6], tab[7], tab[8], tab[10])
+    t = (*t, tab[G_ROW + 2], tab[G_ROW + 3])  # rows as 1-d arrays, the case's as scalars
+    for i in range(m):
+        jx = _plane_j(qx, t, k0 + i, free, pulled, yd[0][i], yd[1][i])
+        out[i] = jx + _plane_j(qy, t, k0 + i, free, pulled, yd[0][i], yd[1][i])
+
+
+@njit
+def _plane_j(q, t, k, free, pulled, y_d, dy_d):
+    """:func:`_grid_loop`'s value of one plane ``q`` at the grid point ``k``.
+
+    ``q``: the plane's 9 columns, then ``xi_eff``; ``t``: the table's rows.
+    """
+    y, dy = K.unforced_from_basis(t[0][k], q[0], q[1], q[2], q[3], t[1][k], t[2][k], t[4][k],
+                                  t[5][k], t[6][k], t[7][k])  # fmt: skip
+    if pulled:
+        y += q[4] * y_d
+        dy += q[4] * dy_d
+    c = q[9] * t[3][k]
+    if free:
+        return free_j(y, c, q[5], q[6], q[7], q[8], t[8][k])[0]
+    return zero_j(y, dy, c, q[5], q[6], q[7], q[8], t[9][k], t[10][k], t[11][k])[0]
 
 
 @njit

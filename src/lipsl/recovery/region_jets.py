@@ -1,9 +1,10 @@
-r"""Derivatives in ``Theta`` of one plane's reduced cost ``J*`` (second-order jets, scalar kernels).
+r"""One plane's reduced cost ``J*`` at a duration and its derivatives in ``Theta`` (scalar kernels).
 
-The closed form of :mod:`lipsl.recovery.region_cost` (family ``optimal``) differentiated
-exactly: every quantity travels as a jet (value, first, second derivative in ``Theta``), from
-``Y'' = x_p - Y`` (seed Eq. 3 without torque), ``W11' = sin^2``, ``W12' = sin cos``,
-``W22' = cos^2``, ``det' = W11`` and ``c' = c``.
+:func:`zero_j` and :func:`free_j`: ``J*`` and the landing point from the free response (the
+grid's and the value's arithmetic). Their closed form (:mod:`lipsl.recovery.region_cost`,
+family ``optimal``) differentiated exactly: every quantity travels as a jet (value, first,
+second derivative in ``Theta``), from ``Y'' = x_p - Y`` (seed Eq. 3 without torque),
+``W11' = sin^2``, ``W12' = sin cos``, ``W22' = cos^2``, ``det' = W11`` and ``c' = c``.
 
 Both planes share ``Theta``, so the jets that depend on ``Theta`` alone (the Gramian's,
 ``W12/W22`` and ``W22/det``, the pull's hyperbolic functions in the forced pelvis) are
@@ -19,7 +20,17 @@ from ..model.compiled import njit
 from ..model.perturbation import forced_pelvis_terms, pelvis_pull_terms
 from ..swing import kernels as K
 
-__all__ = ["clip_jet", "jet_div", "jet_mul", "optimal_plane", "shared_jets", "slack"]
+__all__ = [
+    "clip_jet",
+    "free_j",
+    "jet_div",
+    "jet_mul",
+    "optimal_plane",
+    "ratio_gain",
+    "shared_jets",
+    "slack",
+    "zero_j",
+]
 
 
 @njit
@@ -40,6 +51,38 @@ def jet_div(a0, a1, a2, b0, b1, b2):
 def slack(h, c):
     """Tolerance [m] of an empty landing interval's test at the bound ``h``, capture ``c``."""
     return 1e-12 * max(1.0, abs(h), abs(c))
+
+
+@njit
+def zero_j(y, dy, c, a, b, low, high, w22, ratio, gain):
+    """``(J*, p_land)`` from the free response, zero touchdown velocity (branch-free).
+
+    ``ratio = W12 / W22`` and ``gain = W22 / det`` (:func:`ratio_gain`: state-independent,
+    tabulated on the grid, shared by the planes).
+    """
+    lo = max(c - a, low)
+    hi = min(c + b, high)
+    m0 = ratio * dy
+    xc = min(max(y - m0, lo), hi)
+    e = (xc - y) + m0
+    j = dy * dy / w22 + gain * (e * e)
+    return (math.inf if lo > hi + slack(hi, c) else j), xc
+
+
+@njit
+def ratio_gain(w12, w22, det):
+    """``(W12 / W22, W22 / det)`` of a Gramian: the factors of :func:`zero_j`."""
+    return w12 / w22, w22 / det
+
+
+@njit
+def free_j(y, c, a, b, low, high, w11):
+    """``(J*, p_land)`` from the free response, free touchdown velocity (branch-free)."""
+    lo = max(c - a, low)
+    hi = min(c + b, high)
+    xc = min(max(y, lo), hi)
+    e = xc - y
+    return (math.inf if lo > hi + slack(hi, c) else e * e / w11), xc
 
 
 @njit
