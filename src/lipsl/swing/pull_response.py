@@ -130,10 +130,24 @@ def pull_series_after_g(g, dg, theta, alpha, theta_r):
 
 
 @njit
+def _above(x, bound, strict):
+    return x > bound if strict else x >= bound
+
+
+@njit
 def _first_above(tab, k0, m, bound, strict):
-    """First ``i < m`` with ``tab[0, k0 + i] > bound`` (``>=`` if not ``strict``), else ``m``."""
+    """First ``i < m`` with ``tab[0, k0 + i] > bound`` (``>=`` if not ``strict``), else ``m``.
+
+    ``tab[0]`` is increasing and evenly spaced: a guess from the spacing, then corrected by
+    comparisons to the index a scan from ``i = 0`` finds.
+    """
     i = 0
-    while i < m and (tab[0, k0 + i] <= bound if strict else tab[0, k0 + i] < bound):
+    if m > 1 and bound == bound:
+        guess = (bound - tab[0, k0]) / (tab[0, k0 + 1] - tab[0, k0])
+        i = int(min(max(guess, 0.0), float(m)))
+    while i > 0 and _above(tab[0, k0 + i - 1], bound, strict):
+        i -= 1
+    while i < m and not _above(tab[0, k0 + i], bound, strict):
         i += 1
     return i
 
