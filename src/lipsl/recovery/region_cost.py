@@ -33,6 +33,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..model.compiled import njit
 from ..model.perturbation import effective_capture_point_hat
 from ..step.capture_cost import POLY_ROW, ROW, capture_row
@@ -308,7 +310,7 @@ def region_grid(p, tab, k0, m, out):
             out[i] = _polynomial_value((k0 + i) * GRID_STEP, p)
         return
     free = p[_FREE] != 0.0
-    yd = _unit_response(p, tab, k0, m)
+    yd = _unit_response(p, tab, k0, m, out)
     if p[_LAT] == 0.0:
         _grid_plane(p, 0, tab, k0, m, free, _xi_eff(p, 0), out, False, yd)
     elif yd[0].size == 0:
@@ -367,14 +369,20 @@ def _plane_j(q, t, k, free, pulled, y_d, dy_d):
 
 
 @njit
-def _unit_response(p, tab, k0, m):
+def _unit_response(p, tab, k0, m, out):
     """``(y_d, y_d')`` of a unit pull on the grid, for both planes (empty: no pull).
 
     Each plane's is ``alpha`` times it, bit for bit (every branch of the response is
-    ``alpha`` times a product, its factors 0.5 exact).
+    ``alpha`` times a product, its factors 0.5 exact). In ``out[m:3m]`` (the search's
+    scratch beyond the grid values) when it is long enough.
     """
     pulled = (p[4] != 0.0 or (p[_LAT] != 0.0 and p[13] != 0.0)) and p[_TR] > 0.0
-    return PR.unit_grid_response(tab, G_ROW, k0, m if pulled else 0, p[_TR], _pc(p))
+    n = m if pulled else 0
+    buf = out[m : 3 * m] if out.size >= 3 * m else np.empty(2 * m)
+    y, dy = buf[:n], buf[m : m + n]
+    if n:
+        PR.pull_grid_pair(tab, G_ROW, k0, n, 1.0, p[_TR], _pc(p), y, dy)
+    return y, dy
 
 
 @njit

@@ -23,6 +23,7 @@ __all__ = [
     "pull_closed_after",
     "pull_closed_on",
     "pull_constants",
+    "pull_grid_pair",
     "pull_grid_rows",
     "pull_response_hat",
     "pull_response_row",
@@ -163,24 +164,30 @@ def pull_grid_rows(tab, g_row, k0, m, alpha, theta_r, pc, out):
     :func:`pull_response_row` (values bit for bit its own), none with a branch inside, the
     long ones over 1-d slices in loops of their own (SIMD). ``alpha != 0``, ``theta_r > 0``.
     """
+    pull_grid_pair(tab, g_row, k0, m, alpha, theta_r, pc, out[0], out[1])
+
+
+@njit
+def pull_grid_pair(tab, g_row, k0, m, alpha, theta_r, pc, y, dy):
+    """:func:`pull_grid_rows` into the 1-d arrays ``y`` and ``dy`` (``y_d``, ``y_d'``)."""
     if tab.shape[0] <= g_row + 1:
         raise ValueError("the duration grid's table has no series rows (region_table)")
     b_tr = _first_above(tab, k0, m, theta_r, True)
     b_2 = _first_above(tab, k0, m, _G_SERIES, False)
     i1, i3 = min(b_tr, b_2), max(b_tr, b_2)
     for i in range(i1):
-        out[0, i], out[1, i] = alpha * tab[g_row, k0 + i], alpha * tab[g_row + 1, k0 + i]
+        y[i], dy[i] = alpha * tab[g_row, k0 + i], alpha * tab[g_row + 1, k0 + i]
     if b_2 > i1:
         a, b = k0 + i1, k0 + b_2
         g, dg = tab[g_row, a:b], tab[g_row + 1, a:b]
-        _series_after_loop(g, dg, tab[0, a:b], alpha, theta_r, out[0, i1:b_2], out[1, i1:b_2])
+        _series_after_loop(g, dg, tab[0, a:b], alpha, theta_r, y[i1:b_2], dy[i1:b_2])
     for i in range(b_2, i3):
         k = k0 + i
-        out[0, i], out[1, i] = pull_closed_on(tab[1, k], tab[2, k], tab[3, k], alpha)
+        y[i], dy[i] = pull_closed_on(tab[1, k], tab[2, k], tab[3, k], alpha)
     if m > i3:
         a, b = k0 + i3, k0 + m
         c, s, ep = tab[1, a:b], tab[2, a:b], tab[3, a:b]
-        _closed_after_loop(c, s, ep, alpha, pc, out[0, i3:m], out[1, i3:m])
+        _closed_after_loop(c, s, ep, alpha, pc, y[i3:m], dy[i3:m])
 
 
 @njit
