@@ -56,13 +56,10 @@ CHILD = textwrap.dedent(
         number = max(1, min(2000, int(0.2 / max(once, 1e-7))))
         best = min(timeit.repeat(lambda: lipsl.predict(**kw), number=number, repeat=repeat))
         out["single"][name] = best / number
-    rng = np.random.default_rng(1)
+    sys.path.insert(0, sys.argv[4])  # benchmarks/: the states every benchmark times
+    from _states import cases
     n = 200_000
-    states = dict(
-        x0=rng.uniform(-0.1, 0.1, n), v0=rng.uniform(-1, 1, n),
-        swing_x0=rng.uniform(-0.3, 0.3, n), swing_v0=rng.uniform(-0.8, 0.8, n),
-        pelvis_height=rng.uniform(0.8, 1.0, n),
-    )
+    states = cases(n, seed=1)
     batches = {
         "core batch": (states, n),
         "finite foot batch": ({**states, "cop_front": 0.1, "cop_back": 0.05}, 20_000),
@@ -82,7 +79,8 @@ def run_version(src: str, repeat: int) -> dict:
     """Time every row with the lipsl found in ``src`` (a child process)."""
     env = {**os.environ, "PYTHONPATH": os.path.abspath(src)}
     proc = subprocess.run(
-        [sys.executable, "-c", CHILD, os.path.abspath(src), json.dumps(SINGLE), str(repeat)],
+        [sys.executable, "-c", CHILD, os.path.abspath(src), json.dumps(SINGLE), str(repeat),
+         os.path.dirname(os.path.abspath(__file__))],
         capture_output=True, text=True, env=env, check=False,
     )  # fmt: skip
     if proc.returncode:

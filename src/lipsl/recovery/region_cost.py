@@ -73,7 +73,7 @@ PARAMS = (*PARAMS, "theta_r", "family", "free", "lateral")
 PARAMS = (*PARAMS, "xi_eff_x", "xi_eff_y", "pull_c0", "pull_c1", "pull_c2", "pull_c3")
 N_PARAMS = len(PARAMS)
 _TR, _FAM, _FREE, _LAT, _XE, _PC = 18, 19, 20, 21, 22, 24
-#: First of the rows of :func:`lipsl.recovery.finite_foot.region_table` after ``capture_table``'s:
+#: First of the rows of :func:`lipsl.recovery.region_table.region_table` after ``capture_table``'s:
 #: the pull's series (two rows), then :func:`ratio_gain` (two rows).
 G_ROW = ROW + POLY_ROW
 
@@ -304,7 +304,7 @@ def region_cost(theta, p, order):
 
 @njit
 def region_grid(p, tab, k0, m, out):
-    """Grid values of :func:`region_cost` from the rows of ``finite_foot.region_table``."""
+    """Grid values of :func:`region_cost` from the rows of ``region_table.region_table``."""
     if int(p[_FAM]) != P.OPTIMAL:
         for i in range(m):
             out[i] = _polynomial_value((k0 + i) * GRID_STEP, p)
