@@ -34,6 +34,7 @@ import resource
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 import tracemalloc
 
@@ -86,24 +87,63 @@ def compile_and_startup() -> str:
     )
 
 
-def cli_startup(runs: int = 7) -> str:
-    """Wall and CPU time of ``lipsl predict --v0 0.4`` as a whole process (warm cache)."""
-    exe = os.path.join(os.path.dirname(sys.executable), "lipsl")
-    if not os.path.exists(exe):
-        return "lipsl predict --v0 0.4 as a process: no lipsl script beside this Python"
-    subprocess.run([exe, "predict", "--v0", "0.4"], capture_output=True, check=True)  # warm
+def _process_times(argv: list[str], runs: int, env: dict | None = None) -> str:
+    """Median wall and CPU time [s] of ``argv`` as a process (after one untimed run)."""
+    subprocess.run(argv, capture_output=True, check=True, env=env)  # warm caches
     walls, cpus = [], []
     for _ in range(runs):
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
-        subprocess.run([exe, "predict", "--v0", "0.4"], capture_output=True, check=True)
+        subprocess.run(argv, capture_output=True, check=True, env=env)
         walls.append(time.perf_counter() - t)
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
-    return (
-        f"lipsl predict --v0 0.4 as a process (warm cache): median {statistics.median(walls):.2f}"
-        f" s wall, {statistics.median(cpus):.2f} s CPU over {runs} runs"
-    )
+    return f"median {statistics.median(walls):.3f} s wall, {statistics.median(cpus):.3f} s CPU"
+
+
+#: A program with one trivial numba kernel cached on disk: the floor of any numba process.
+NUMBA_FLOOR = """import numba
+@numba.njit(cache=True)
+def twice(x):
+    return 2.0 * x
+twice(1.0)
+"""
+
+
+def cli_startup(runs: int = 7) -> list[str]:
+    """``lipsl predict --v0 0.4`` as a whole process: on its own and handed to a warm worker.
+
+    Beside them, the floors: ``python -c pass`` and a program with one cached numba kernel
+    (:data:`NUMBA_FLOOR`). The worker runs in a private directory of its own and is stopped
+    afterwards; the CPU time of a handed-over call is the caller's (the worker's child does
+    the work).
+    """
+    exe = os.path.join(os.path.dirname(sys.executable), "lipsl")
+    if not os.path.exists(exe):
+        return ["lipsl predict --v0 0.4 as a process: no lipsl script beside this Python"]
+    cmd = [exe, "predict", "--v0", "0.4"]
+    with tempfile.TemporaryDirectory(prefix="lw", dir="/tmp") as tmp:
+        with open(os.path.join(tmp, "floor.py"), "w") as f:
+            f.write(NUMBA_FLOOR)
+        own = {**os.environ, "LIPSL_WORKER": "off"}
+        lines = [
+            f"python -c pass as a process: {_process_times([sys.executable, '-c', 'pass'], runs)}",
+            "one cached numba kernel as a process (numba's floor): "
+            + _process_times([sys.executable, os.path.join(tmp, "floor.py")], runs),
+            "lipsl predict --v0 0.4, own process (LIPSL_WORKER=off): "
+            + _process_times(cmd, runs, own),
+        ]
+        warm = {**os.environ, "LIPSL_WORKER": "auto", "LIPSL_WORKER_DIR": os.path.join(tmp, "w")}
+        subprocess.run([exe, "worker", "start"], capture_output=True, check=True, env=warm)
+        try:
+            lines.append(
+                "lipsl predict --v0 0.4, handed to a warm worker: "
+                + _process_times(cmd, runs, warm)
+                + " (the caller's)"
+            )
+        finally:
+            subprocess.run([exe, "worker", "stop"], capture_output=True, check=True, env=warm)
+    return [f"{line} over {runs} runs" for line in lines]
 
 
 #: CPU time [s] (all threads) of the fastest run of the last :func:`best_time` call.
@@ -474,7 +514,7 @@ def main(argv=None) -> int:
         print(line)
     if not a.no_compile:
         print(compile_and_startup())
-        print(cli_startup())
+        print(*cli_startup(), sep="\n")
     torque_limit_rows(a.torque, max(a.scalar // 100, 20), a.repeat)
     return 0
 

@@ -274,6 +274,7 @@ def base_args(tmp_path_factory) -> dict[str, list[str]]:
     base: dict[str, list[str]] = {c: [] for c in COMMANDS}
     base["capturability"] = ["--min-duration", "0.3", "--max-step-length", "0.8"]
     base["reproduce"] = ["--out", str(tmp / "repro"), "--fast", "--quiet"]
+    base["worker"] = ["status"]  # its action, so that the bad option is the only error
     if "extract" in base:
         try:
             from _c3d_factory import make_trial, write_csv

@@ -1,155 +1,62 @@
 """Command-line interface: ``lipsl <command> [options]``.
 
-Each command lives in its own module of this package and exposes
+The commands, their parser and their error rules are in :mod:`lipsl.cli._app` (one module a
+command beside it). Run as the ``lipsl`` script (or ``python -m lipsl.cli``), a command goes to
+a warm worker when one runs for this installation and is started in one afterwards otherwise
+(:mod:`lipsl.cli._worker`): numba's own start costs about 0.65 s a process, a hand-over a few
+tens of milliseconds. ``LIPSL_WORKER=off`` runs every call in its own process.
+:func:`main` with an argument list always runs the command in the calling process.
 
-* ``NAME`` — the command name, ``HELP`` — a one-line description,
-* ``add_arguments(parser)`` — declare its options,
-* ``run(args) -> int`` — do the work and return the exit status;
-* optionally ``FLAG_ALIASES`` — library parameter names that an error message may use for
-  one of its options (``{"min_step_time": "--min-duration"}``).
-
-Commands are discovered when the CLI starts (not at import of :mod:`lipsl`); a command line
-that names its command imports that command's module only, so that ``lipsl predict`` does not
-load what ``lipsl explore`` or ``lipsl validate`` need.
-Bad input (a :class:`ValueError` from the library or an argparse error) prints one
-line ``lipsl: error: ...`` on stderr, naming the flags as the user typed them, and exits
-with status 2, without a traceback. A missing optional extra (matplotlib, ezc3d, ...)
-prints one line naming the ``pip install 'lipsl[...]'`` that adds it and exits with
-status 1.
+This module imports only :mod:`lipsl.cli._worker` (the standard library): the names of
+:mod:`lipsl.cli._app` load on first access (PEP 562).
 """
 
 from __future__ import annotations
 
-import argparse
 import importlib
-import pkgutil
 import sys
 from collections.abc import Sequence
 
-from .. import __version__
-from ._common import flag_message
+from . import _worker
 
 __all__ = ["main"]
 
-#: Preferred order of the commands in ``lipsl --help``; others follow alphabetically.
-ORDER = (
-    "predict",
-    "sweep",
-    "simulate",
-    "compare",
-    "capturability",
-    "reproduce",
-    "extract",
-    "validate",
-    "explore",
-)
+#: Names of :mod:`lipsl.cli._app` that this package offers (loaded on first access).
+_APP_NAMES = frozenset(
+    {"EXTRAS", "MISSING_EXTRA", "ORDER", "PARAMETER_NAMES_IN_ERRORS", "Parser", "UsageError",
+     "build_parser", "command_names", "missing_extra"}
+)  # fmt: skip
 
 
-#: Optional extra that provides each third-party module the commands may need.
-EXTRAS = {"matplotlib": "plot", "PIL": "plot", "ezc3d": "c3d", "quadprog": "qp", "casadi": "check"}
-#: Exit status of a missing optional extra.
-MISSING_EXTRA = 1
-#: Commands whose error messages still name the library parameters, not the flags (their
-#: own tests expect that; to be removed when they move to flag names).
-PARAMETER_NAMES_IN_ERRORS = frozenset({"extract", "validate", "explore"})
-
-
-class UsageError(Exception):
-    """Raised instead of argparse's exit so that the message stays on one line."""
-
-
-class Parser(argparse.ArgumentParser):
-    """Argument parser whose errors are one line on stderr and exit status 2."""
-
-    def error(self, message: str):  # noqa: D102
-        raise UsageError(f"{self.prog}: {message}")
-
-
-def command_names() -> list[str]:
-    """Names of the commands (the public modules of this package), in :data:`ORDER`."""
-    names = [
-        m.name
-        for m in pkgutil.iter_modules(__path__)
-        if not m.name.startswith("_") and m.name != "__main__"
-    ]
-    names.sort(key=lambda n: (ORDER.index(n) if n in ORDER else len(ORDER), n))
-    return names
-
-
-def _commands(only: str | None = None):
-    names = [only] if only is not None else command_names()
-    return [importlib.import_module(f"{__name__}.{n}") for n in names]
-
-
-def _named_command(argv: Sequence[str]) -> str | None:
-    """The command an argument list names (its first word), if it is one of ours."""
-    first = next((a for a in argv if not a.startswith("-")), None)
-    if first is None or any(a in ("-h", "--help", "--version") for a in argv[: argv.index(first)]):
-        return None
-    return first if first in command_names() else None
-
-
-def build_parser(only: str | None = None) -> Parser:
-    """Build the top-level parser with every discovered command (or only the one named)."""
-    parser = Parser(
-        prog="lipsl",
-        description=(
-            "Predict where and when to step to recover balance after a push or pull, "
-            "with the Linear Inverted Pendulum plus Swing Leg model (Zhang & Fu). "
-            "SI units throughout: m, s, kg, N, N m."
-        ),
-    )
-    parser.add_argument("--version", action="version", version=f"lipsl {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
-    for module in _commands(only):
-        p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
-        module.add_arguments(p)
-        flags: dict[str, str] = {}
-        for action in p._actions if module.NAME not in PARAMETER_NAMES_IN_ERRORS else ():
-            longs = [o for o in action.option_strings if o.startswith("--")]
-            if longs and action.help != argparse.SUPPRESS:
-                flags.setdefault(action.dest, longs[0])
-        flags.update(getattr(module, "FLAG_ALIASES", {}))
-        p.set_defaults(_run=module.run, _flags=flags)
-    return parser
-
-
-def missing_extra(exc: ImportError) -> str:
-    """One line for a missing optional module, naming the extra that installs it."""
-    message = str(exc)
-    if "pip install 'lipsl[" in message:
-        return message
-    root = (exc.name or "").split(".")[0]
-    if root in EXTRAS:
-        return f"{root} is not installed: pip install 'lipsl[{EXTRAS[root]}]'"
-    return message
+def __getattr__(name: str):
+    """The names of :data:`_APP_NAMES`, from :mod:`lipsl.cli._app`."""
+    if name in _APP_NAMES:
+        return getattr(importlib.import_module("._app", __name__), name)
+    raise AttributeError(f"module 'lipsl.cli' has no attribute {name!r}")
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI and return the exit status (0 on any answer, 2 on bad input)."""
-    argv = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser(_named_command(argv))
-    args = None
+    """Run the CLI and return the exit status (0 on any answer, 2 on bad input).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after ``lipsl``. None (the script): ``sys.argv``, handed to a warm worker
+        when one runs (else run here, and a worker started for the next call). A list: run
+        here, always.
+    """
+    if argv is not None:
+        return importlib.import_module("._app", __name__).main(argv)
     try:
-        args = parser.parse_args(argv)
-        if getattr(args, "_run", None) is None:
-            parser.print_help()
-            return 2
-        return int(args._run(args) or 0)
-    except UsageError as exc:
-        print(f"{exc}", file=sys.stderr)
+        status = _worker.delegate(sys.argv)
+        if status is not None:
+            return status
+        status = importlib.import_module("._app", __name__).main(sys.argv[1:])
+        _worker.spawn(sys.argv)
+    except ValueError as exc:  # LIPSL_WORKER or LIPSL_WORKER_IDLE
+        print(f"lipsl: error: {exc}", file=sys.stderr)
         return 2
-    except ValueError as exc:
-        print(f"lipsl: error: {flag_message(str(exc), args)}", file=sys.stderr)
-        return 2
-    except ImportError as exc:
-        print(f"lipsl: error: {missing_extra(exc)}", file=sys.stderr)
-        return MISSING_EXTRA
-    except KeyboardInterrupt:
-        print("lipsl: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:
-        return 0
+    return status
 
 
 if __name__ == "__main__":  # pragma: no cover

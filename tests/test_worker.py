@@ -1,0 +1,287 @@
+"""The warm worker of the command line (``lipsl.cli._worker``, ``_serve``, ``lipsl worker``).
+
+Each test runs ``lipsl`` as a process, in a socket directory of its own, and stops every
+worker it started. The reference is always the same command run with ``LIPSL_WORKER=off``
+(its own process): a handed-over call must print the same bytes on stdout and stderr, write
+the same files and end with the same exit status.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+from lipsl.cli import _worker
+
+pytestmark = pytest.mark.skipif(
+    os.name != "posix" or not hasattr(socket, "send_fds"),
+    reason="the worker needs Unix sockets that pass file descriptors",
+)
+
+SCRIPT = Path(sys.executable).with_name("lipsl")
+LIPSL = [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, "-m", "lipsl.cli"]
+REAL = Path(__file__).resolve().parents[2] / "shared" / "data" / "real_trials"
+
+
+@pytest.fixture
+def env():
+    """Environment of a ``lipsl`` process with workers on, in a fresh private directory."""
+    base = tempfile.mkdtemp(prefix="lw", dir="/tmp")  # short: a socket path has 100 bytes
+    out = {**os.environ, "LIPSL_WORKER": "auto", "LIPSL_WORKER_DIR": os.path.join(base, "w")}
+    out["LIPSL_WORKER_IDLE"] = "120"
+    yield out
+    for sock in Path(out["LIPSL_WORKER_DIR"]).glob("*.sock"):
+        _worker.request("stop", str(sock))
+    shutil.rmtree(base, ignore_errors=True)
+
+
+def lipsl(args, env, cwd=None, **kw) -> subprocess.CompletedProcess:
+    """Run ``lipsl args`` as a process; its output as bytes."""
+    return subprocess.run([*LIPSL, *args], env=env, cwd=cwd, capture_output=True, **kw)
+
+
+def status(env) -> dict:
+    """``lipsl worker status --json`` in ``env``."""
+    out = lipsl(["worker", "status", "--json"], env)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+def started(env) -> dict:
+    """Start a worker with ``lipsl worker start`` and return its state."""
+    out = lipsl(["worker", "start", "--json"], env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    state = json.loads(out.stdout)
+    assert state["running"] and state["commands_served"] == 0
+    return state
+
+
+COMMANDS = [
+    ["predict", "--v0", "0.4"],
+    ["predict", "--v0", "0.5", "--vy0", "-0.2", "--swing-y0", "-0.2", "--json"],
+    ["predict", "--v0", "1.0", "--max-step-length", "0.45", "--max-steps", "2", "--json"],
+    ["predict", "--v0", "0.4", "--cop-front", "0.1", "--cop-back", "0.05"],
+    ["predict", "--v0", "abc"],  # argparse error: exit 2
+    ["predict", "--v0", "0.4", "--pelvis-height", "-1"],  # library ValueError: exit 2
+    ["predict", "--help"],
+    ["--version"],
+    [],
+    ["sweep", "--num", "5", "--json"],
+    ["compare", "--v0", "0.5"],
+]
+
+
+def test_a_handed_over_call_prints_what_its_own_process_prints(env, tmp_path):
+    """Same stdout and stderr bytes, same exit status, every command through the worker."""
+    started(env)
+    own = {**env, "LIPSL_WORKER": "off"}
+    for args in COMMANDS:
+        via, alone = lipsl(args, env, cwd=tmp_path), lipsl(args, own, cwd=tmp_path)
+        assert (via.returncode, via.stdout, via.stderr) == (
+            alone.returncode,
+            alone.stdout,
+            alone.stderr,
+        ), args
+    assert status(env)["commands_served"] == len(COMMANDS)  # none fell back to its own process
+
+
+def test_files_go_to_the_callers_directory(env, tmp_path):
+    """Relative output paths are the caller's (its working directory and umask)."""
+    started(env)
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    args = ["simulate", "--v0", "0.4", "--json", "--plot", "sim.png"]
+    via = lipsl(args, env, cwd=tmp_path / "a")
+    alone = lipsl(args, {**env, "LIPSL_WORKER": "off"}, cwd=tmp_path / "b")
+    assert via.returncode == alone.returncode == 0, via.stderr
+    assert via.stdout == alone.stdout
+    assert (tmp_path / "a" / "sim.png").stat().st_size > 0
+    mode = (tmp_path / "a" / "sim.png").stat().st_mode & 0o777
+    assert mode == (tmp_path / "b" / "sim.png").stat().st_mode & 0o777
+    assert status(env)["commands_served"] == 1
+
+
+@pytest.mark.skipif(not REAL.is_dir(), reason="../shared/data/real_trials is absent")
+def test_a_real_trial_through_the_worker(env, tmp_path):
+    """``lipsl extract`` of a real C3D file (another lab's) gives the same answer."""
+    pytest.importorskip("ezc3d")
+    args = ["extract", str(REAL / "Eb015pi.c3d"), "--all-steps", "--json",
+            "--pelvis-markers", "PV1,PV2,PV3", "--left-foot-markers", "LFT3,LFT1",
+            "--right-foot-markers", "RFT3,RFT1"]  # fmt: skip
+    started(env)
+    via, alone = lipsl(args, env), lipsl(args, {**env, "LIPSL_WORKER": "off"})
+    assert via.returncode == alone.returncode == 0, via.stderr
+    assert via.stdout == alone.stdout and via.stderr == alone.stderr
+    assert len(json.loads(via.stdout)["steps"]) >= 1
+
+
+def test_the_first_call_starts_a_worker_for_the_next(env):
+    """No worker: the call runs on its own and leaves one behind; the next call uses it."""
+    assert not status(env)["running"]
+    first = lipsl(["predict", "--v0", "0.4", "--json"], env)
+    assert first.returncode == 0
+    deadline = time.monotonic() + 60
+    while not status(env)["running"] and time.monotonic() < deadline:
+        time.sleep(0.2)
+    second = lipsl(["predict", "--v0", "0.4", "--json"], env)
+    assert second.stdout == first.stdout
+    assert status(env)["commands_served"] == 1
+
+
+def test_ctrl_c_reaches_the_command(env):
+    """SIGINT to the caller interrupts the command in the worker: status 130, one line."""
+    started(env)
+    args = ["sweep", "--num", "400", "--v0-min", "0.8", "--v0-max", "1.0",
+            "--max-step-length", "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
+    proc = subprocess.Popen(
+        [*LIPSL, *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+    )
+    deadline = time.monotonic() + 30
+    while status(env)["commands_running"] == 0 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err.decode().strip().splitlines()[-1] == "lipsl: interrupted"
+    deadline = time.monotonic() + 10
+    while status(env)["commands_running"] and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert status(env)["commands_running"] == 0  # the child has ended, not left running
+
+
+def test_calls_at_the_same_time(env):
+    """Several calls at once each get their own child and their own answer."""
+    started(env)
+    procs = [
+        subprocess.Popen(
+            [*LIPSL, "predict", "--v0", str(v), "--json"],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+        )  # fmt: skip
+        for v in (0.3, 0.4, 0.5, 0.6)
+    ]
+    answers = [json.loads(p.communicate(timeout=60)[0]) for p in procs]
+    assert [a["inputs"]["v0"] for a in answers] == [0.3, 0.4, 0.5, 0.6]
+    assert status(env)["commands_served"] == 4
+
+
+def test_another_environment_gets_another_worker(env):
+    """A variable read at import (here a ``LIPSL_`` one) changes the worker's key."""
+    started(env)
+    other = {**env, "LIPSL_TEST_KEY": "1"}
+    assert not status(other)["running"]
+    assert lipsl(["predict", "--v0", "0.4"], other).returncode == 0
+    assert status(env)["commands_served"] == 0
+
+
+def test_idle_worker_exits_and_removes_its_socket(env):
+    """After ``LIPSL_WORKER_IDLE`` seconds without a call the worker is gone."""
+    env["LIPSL_WORKER_IDLE"] = "1"
+    state = started(env)
+    deadline = time.monotonic() + 30
+    while os.path.exists(state["socket"]) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not os.path.exists(state["socket"])
+    assert not status(env)["running"]
+
+
+def test_stop(env):
+    """``lipsl worker stop`` ends it; the next call runs in its own process."""
+    state = started(env)
+    out = lipsl(["worker", "stop"], env)
+    assert out.stdout.decode().strip() == "lipsl worker: stopped"
+    deadline = time.monotonic() + 10
+    while os.path.exists(state["socket"]) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not status(env)["running"]
+    assert lipsl(["worker", "stop"], env).stdout.decode().strip() == "lipsl worker: none running"
+
+
+def test_a_second_worker_for_one_socket_exits_at_once(env):
+    """The socket's lock: while one worker holds it, another exits 0 without loading lipsl."""
+    state = started(env)
+    t = time.perf_counter()
+    out = subprocess.run(
+        [sys.executable, "-m", "lipsl.cli._worker_process", state["socket"]],
+        env=env, capture_output=True, timeout=60,
+    )  # fmt: skip
+    assert out.returncode == 0 and out.stderr == b""
+    assert time.perf_counter() - t < 5.0  # it did not warm up (the warm-up loads numba)
+    assert status(env)["pid"] == state["pid"]
+
+
+def test_a_directory_others_may_enter_is_not_used(env, tmp_path):
+    """A socket directory with group or world access: no worker; calls still answer."""
+    shared = tmp_path / "open"
+    shared.mkdir(mode=0o755)
+    shared.chmod(0o755)
+    env["LIPSL_WORKER_DIR"] = str(shared)
+    out = lipsl(["worker", "start"], env)
+    assert out.returncode == 1
+    assert out.stderr.decode().strip().startswith("lipsl worker: no private directory")
+    assert lipsl(["predict", "--v0", "0.4"], env).returncode == 0
+    assert list(shared.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("name", "value"),
+    [("LIPSL_WORKER", "maybe"), ("LIPSL_WORKER_IDLE", "-1"), ("LIPSL_WORKER_IDLE", "soon")],
+)
+def test_bad_settings_are_one_line(env, name, value):
+    """A bad ``LIPSL_WORKER``/``LIPSL_WORKER_IDLE``: exit status 2, one line naming it."""
+    env[name] = value
+    out = lipsl(["predict", "--v0", "0.4"], env)
+    assert out.returncode == 2
+    lines = out.stderr.decode().strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"lipsl: error: {name} must be")
+    assert out.stdout == b""
+
+
+def test_off_runs_every_call_on_its_own(env):
+    """``LIPSL_WORKER=off``: no worker is started and ``lipsl worker`` says so."""
+    env["LIPSL_WORKER"] = "off"
+    assert lipsl(["predict", "--v0", "0.4"], env).returncode == 0
+    assert not Path(env["LIPSL_WORKER_DIR"]).exists() or not list(
+        Path(env["LIPSL_WORKER_DIR"]).glob("*.sock")
+    )
+    out = lipsl(["worker", "status"], env)
+    assert out.returncode == 1 and b"off" in out.stderr
+
+
+def test_main_with_arguments_runs_here(env, monkeypatch, capsys):
+    """``lipsl.cli.main([...])`` (the API) never hands over nor starts a worker."""
+    from lipsl.cli import main
+
+    for name in ("LIPSL_WORKER", "LIPSL_WORKER_DIR"):
+        monkeypatch.setenv(name, env[name])
+    assert main(["predict", "--v0", "0.4", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["inputs"]["v0"] == 0.4
+    assert not Path(env["LIPSL_WORKER_DIR"]).exists() or not list(
+        Path(env["LIPSL_WORKER_DIR"]).glob("*.sock")
+    )
+
+
+def test_the_warm_up_leaves_no_threads_behind():
+    """The worker forks after its warm-up: it must not have started a thread (fork safety)."""
+    code = (
+        "import threading\n"
+        "from lipsl.cli import _serve\n"
+        "_serve.warm_up()\n"
+        "from numba.np.ufunc import parallel\n"
+        "print(threading.active_count(), bool(parallel._is_initialized))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["1", "False"]
