@@ -8,6 +8,7 @@ CasADi/IPOPT transcription of the pulled minimum-effort swing.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -261,6 +262,43 @@ def test_single_calls_equal_the_batch():
                             reaction_time=0.15, swing_y0=-0.2, cop_front=0.1)  # fmt: skip
         assert one.feasible
         assert one.cost == pulls.cost[i] and one.step_position_y == pulls.step_position_y[i]
+
+
+PULL_RECT = dict(pull_duration=0.4, reaction_time=0.15, pull_onset=0.3, cop_front=0.1,
+                 cop_back=0.05, cop_medial=0.02, cop_lateral=0.04)  # fmt: skip
+
+
+@pytest.mark.parametrize("lateral", [True, False])
+def test_pull_batch_records_equal_single_calls(lateral):
+    """A batch of pulls keeps its lift-off states as columns and writes each case's dictionary
+    out when asked for; every way of reading a case (records, indexing, the extras, before and
+    after they are written out) gives the JSON of the case called alone, whose lift-off state
+    the single-case path builds from floats: no-step and infeasible cases included."""
+    force = np.array([1.0, 2.0, 40.0, 80.0, 120.0, 160.0, 250.0])
+    kw = dict(PULL_RECT, max_step_length=0.5)
+    if lateral:
+        kw.update(pull_force_y=np.array([-0.5, 1.0, -20.0, -40.0, 30.0, 80.0, -125.0]),
+                  swing_y0=-0.2, min_step_width=0.05)  # fmt: skip
+    else:
+        kw = {k: v for k, v in kw.items() if k not in ("cop_medial", "cop_lateral")}
+    batch = lipsl.predict(pull_force=force, **kw)
+    assert not batch.step_needed.all() and not batch.feasible.all()
+    assert np.isnan(batch.step_duration[batch.step_needed]).any()
+    records = batch.records()  # the extras not yet written out
+    picked = [batch[i].to_dict() for i in range(force.size)]
+    lift = batch.extras["liftoff_state"]  # written out now
+    assert lift.dtype == object and lift.shape == force.shape and batch.liftoff_state is lift
+    keys = ["x0", "v0", "y0", "vy0", "time", "pull_residual"] if lateral else None
+    for i, f in enumerate(force):
+        one = lipsl.predict(pull_force=float(f), **{k: v[i] if np.ndim(v) else v
+                                                    for k, v in kw.items()})  # fmt: skip
+        want = json.dumps(one.to_dict())
+        assert json.dumps(records[i]) == json.dumps(picked[i]) == want
+        assert json.dumps(batch[i].to_dict()) == want  # from the written-out dictionaries
+        assert lift[i] == one.liftoff_state and list(lift[i]) == list(one.liftoff_state)
+        assert keys is None or list(lift[i]) == keys
+        assert lift[i]["time"] == pytest.approx(0.45, abs=1e-15)  # onset + reaction time
+    assert json.dumps(batch[2:5].records()) == json.dumps(records[2:5])
 
 
 def test_no_lateral_input_gives_the_sagittal_numbers():

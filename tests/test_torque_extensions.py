@@ -166,9 +166,11 @@ def test_pull_and_torque_batch_equals_single():
     force = np.array([50.0, 80.0, -60.0, 90.0])
     kw = dict(pull_duration=0.4, reaction_time=0.15)
     b = lipsl.predict(pull_force=force, max_torque=9.0, **kw)
+    picked = [b[i].liftoff_state for i in range(force.size)]  # before the extras are read
     for i, f in enumerate(force):
         s = lipsl.predict(pull_force=float(f), max_torque=9.0, **kw)
         assert b.feasible[i] == s.feasible
+        assert picked[i] == b.liftoff_state[i] == s.liftoff_state  # the lift-off state, exact
         for name in ("step_duration", "step_position", "cost", "peak_torque"):
             np.testing.assert_allclose(getattr(b, name)[i], getattr(s, name), rtol=1e-12)
 

@@ -29,6 +29,7 @@ from .model.validation import InputError, UnknownArgument, check_choice, positiv
 from .prediction import _OBJ, RESULT_FIELDS, Prediction, _is_obj, _unwrap
 from .recovery.extended import solve
 from .recovery.foot_step import solve_foot_single
+from .recovery.liftoff_states import LiftoffStates
 from .recovery.multistep_batch import SINGLE_FIELDS, single_multi_step
 from .recovery.options import (
     check_combinations,
@@ -388,7 +389,9 @@ def _batch(groups, ext, three_d, inputs, family, touchdown, max_steps) -> Predic
             for k, v in out.items()
         }
         extras = {
-            k: _unwrap(k, np.asarray(v, dtype=object if _is_obj(v) else None).reshape(()))
+            k: v[()]  # one case's dictionary
+            if type(v) is LiftoffStates
+            else _unwrap(k, np.asarray(v, dtype=object if _is_obj(v) else None).reshape(()))
             for k, v in extras.items()
         }
     return Prediction.from_fields(out, extras, inputs)

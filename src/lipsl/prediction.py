@@ -6,7 +6,8 @@ arrays of the broadcast shape for a batch; it indexes like an array, and
 :meth:`Prediction.to_dict` / :meth:`Prediction.records` give JSON-ready dictionaries. The
 words of the gait fields are those of gait analysis (:mod:`lipsl.recovery.gait`); the
 ``warnings`` of a batch are written out when first read
-(:class:`lipsl.recovery.plausibility.LazyWarnings`).
+(:class:`lipsl.recovery.plausibility.LazyWarnings`), and so are the per-case dictionaries of a
+pull's ``liftoff_state`` (kept as columns, :class:`lipsl.recovery.liftoff_states.LiftoffStates`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .recovery.gait import result_terms, steps_terms
+from .recovery.liftoff_states import LiftoffStates
 from .recovery.plausibility import LazyWarnings, assess
 
 __all__ = ["PLANE_FIELDS", "RESULT_FIELDS", "Prediction"]
@@ -84,7 +86,8 @@ class Prediction:
         ``step_width``, ``swing_displacement_y``: step ``k`` lands at ``p_k`` from the stance
         foot ``p_{k-1}`` and its swing foot lifts off at ``p_{k-2}``, ``p_0 = 0``,
         ``p_{-1} = swing_x0``);
-        waist pull ``liftoff_state`` (``{"x0", "v0", "time", "pull_residual"}``).
+        waist pull ``liftoff_state`` (``{"x0", "v0", "time", "pull_residual"}``, in 3D also
+        ``y0``, ``vy0``; a batch has an object array of them, written out when first read).
     """
 
     step_duration: Any
@@ -144,32 +147,31 @@ class Prediction:
             if not scalar:
                 warnings.fill(())
         # one frozen instance: every field set once, here (the instance dictionary in one go)
-        object.__setattr__(
-            self,
-            "__dict__",
-            {
-                "step_duration": step_duration,
-                "step_position": step_position,
-                "step_length": step_length,
-                "swing_displacement": swing_displacement,
-                "cost": cost,
-                "peak_torque": peak_torque,
-                "capture_point_at_touchdown": capture_point_at_touchdown,
-                "feasible": feasible,
-                "step_needed": step_needed,
-                "active_constraints": active_constraints,
-                "reason": reason,
-                "_warnings": warnings,
-                "inputs": inputs,
-                "extras": {} if extras is None else extras,
-                "step_position_y": step_position_y,
-                "step_width": step_width,
-                "swing_displacement_y": swing_displacement_y,
-                "capture_point_at_touchdown_y": capture_point_at_touchdown_y,
-                "cost_x": cost_x,
-                "cost_y": cost_y,
-            },
-        )
+        values = {
+            "step_duration": step_duration,
+            "step_position": step_position,
+            "step_length": step_length,
+            "swing_displacement": swing_displacement,
+            "cost": cost,
+            "peak_torque": peak_torque,
+            "capture_point_at_touchdown": capture_point_at_touchdown,
+            "feasible": feasible,
+            "step_needed": step_needed,
+            "active_constraints": active_constraints,
+            "reason": reason,
+            "_warnings": warnings,
+            "inputs": inputs,
+            "extras": {} if extras is None else extras,
+            "step_position_y": step_position_y,
+            "step_width": step_width,
+            "swing_displacement_y": swing_displacement_y,
+            "capture_point_at_touchdown_y": capture_point_at_touchdown_y,
+            "cost_x": cost_x,
+            "cost_y": cost_y,
+        }
+        if extras and any(type(v) is LiftoffStates for v in extras.values()):
+            values["_extras"] = values.pop("extras")  # written out when first read
+        object.__setattr__(self, "__dict__", values)
 
     @classmethod
     def from_fields(cls, fields: dict, extras: dict, inputs: dict) -> Prediction:
@@ -219,10 +221,22 @@ class Prediction:
         return w
 
     def __getattr__(self, name: str) -> Any:
-        extras = self.__dict__.get("extras") or {}
+        d = self.__dict__
+        raw = d.get("_extras")
+        if raw is not None and (name == "extras" or name in raw):
+            extras = self._written_extras(raw)
+            return extras if name == "extras" else extras[name]
+        extras = d.get("extras") or {}
         if name in extras:
             return extras[name]
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def _written_extras(self, raw: dict[str, Any]) -> dict[str, Any]:
+        """The extras as a user sees them: a batch's lift-off states as dictionaries (once)."""
+        extras = {k: v.objects() if type(v) is LiftoffStates else v for k, v in raw.items()}
+        self.__dict__["extras"] = extras  # from now on a plain attribute
+        self.__dict__.pop("_extras", None)
+        return extras
 
     @property
     def three_d(self) -> bool:
@@ -258,9 +272,12 @@ class Prediction:
             k: (_unwrap("", v) if isinstance(v, np.ndarray) and v.ndim == 0 else v)
             for k, v in inputs.items()
         }
+        raw = self.__dict__.get("_extras")  # lift-off states not written out: pick columns
         extras = {
-            k: _unwrap(k, np.asarray(v, dtype=object if _is_obj(v) else None)[index])
-            for k, v in self.extras.items()
+            k: v[index]
+            if type(v) is LiftoffStates
+            else _unwrap(k, np.asarray(v, dtype=object if _is_obj(v) else None)[index])
+            for k, v in (self.extras if raw is None else raw).items()
         }
         return Prediction(inputs=inputs, extras=extras, **pick)
 

@@ -31,6 +31,7 @@ from .finite_foot import (
     theta_cap,
 )
 from .foot_step import solve_foot
+from .liftoff_states import LiftoffStates
 from .multistep_batch import fewest_step_plans, point_foot_multi_step
 from .torque_limit import torque_limited_hat, torque_limited_step
 
@@ -128,21 +129,15 @@ def solve_extended(a: dict[str, np.ndarray], family: str, touchdown: str, max_st
 
 def _apply_pull(a: dict, extras: dict):
     """The pull's lift-off state into ``a`` and ``extras``: ``(alpha, theta_r, residual)``."""
-    shape = a["v0"].shape
     w = np.sqrt(a["gravity"] / a["pelvis_height"])
     x0p, v0p, res = pull_liftoff(
         a["pull_force"], a["pull_duration"], a["reaction_time"], a["body_mass"], w
     )
     a["x0"], a["v0"] = x0p, v0p
-    state = np.empty(shape, dtype=object)
-    for idx in np.ndindex(shape):
-        state[idx] = {
-            "x0": float(x0p[idx]),
-            "v0": float(v0p[idx]),
-            "time": float(a["pull_onset"][idx] + a["reaction_time"][idx]),
-            "pull_residual": float(res[idx]),
-        }
-    extras["liftoff_state"] = state
+    time = a["pull_onset"] + a["reaction_time"]
+    extras["liftoff_state"] = LiftoffStates(
+        {"x0": x0p, "v0": v0p, "time": time, "pull_residual": res}
+    )
     return a["pull_force"] / (a["body_mass"] * w * w), w * res, res
 
 

@@ -11,7 +11,6 @@ bounds; the lift-off state a pull gives.
 
 from __future__ import annotations
 
-import itertools
 import math
 import threading
 
@@ -21,6 +20,7 @@ from ..model.perturbation import pull_liftoff, pull_liftoff_hat
 from ..step.capture_cost import capture_table
 from ..step.core import CONSTRAINTS
 from . import finite_foot as F
+from .liftoff_states import LiftoffStates
 
 __all__ = ["solve_foot", "solve_foot_single"]
 
@@ -233,27 +233,14 @@ def _reason(status, o, p, t_min, th_min):
 
 
 def _liftoff_states(a, n, state, lateral):
-    x0, v0, y0, vy0, res = (_column(v) for v in state)
-    time = _column(_get(a, "pull_onset", 0.0, n) + _get(a, "reaction_time", 0.0, n))
+    """The lift-off states of the batch as columns (each case's dictionary when read)."""
+    x0, v0, y0, vy0, res = state
+    time = _get(a, "pull_onset", 0.0, n) + _get(a, "reaction_time", 0.0, n)
     if lateral:
-        rows = [
-            {"x0": a_, "v0": b_, "y0": c_, "vy0": d_, "time": t_, "pull_residual": r_}
-            for a_, b_, c_, d_, t_, r_ in zip(x0, v0, y0, vy0, time, res, strict=False)
-        ]
+        cols = {"x0": x0, "v0": v0, "y0": y0, "vy0": vy0, "time": time, "pull_residual": res}
     else:
-        rows = [
-            {"x0": a_, "v0": b_, "time": t_, "pull_residual": r_}
-            for a_, b_, t_, r_ in zip(x0, v0, time, res, strict=False)
-        ]
-    return np.fromiter(rows, dtype=object, count=n)
-
-
-def _column(v):
-    """The floats of ``v``: one float repeated when all are the same bits, else a list."""
-    bits = v.view(np.int64)
-    if v.size and (bits == bits[0]).all():
-        return itertools.repeat(float(v[0]), v.size)
-    return v.tolist()
+        cols = {"x0": x0, "v0": v0, "time": time, "pull_residual": res}
+    return LiftoffStates(cols)
 
 
 def _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown):

@@ -44,6 +44,7 @@ import numpy as np
 from ..model import anthropometry
 from ..model.compiled import broadcast_call, njit
 from ..model.perturbation import forced_pelvis_hat
+from .liftoff_states import LiftoffStates
 
 __all__ = ["LazyWarnings", "assess", "step_legs"]
 
@@ -202,6 +203,8 @@ def _case_values(inputs: dict, fields: dict, extras: dict) -> dict[str, Any]:
 def _from_dicts(lift, key):
     if isinstance(lift, dict):
         return float(lift.get(key, 0.0))
+    if isinstance(lift, LiftoffStates):  # a batch's columns (no dictionary per case)
+        return lift.column(key)
     return np.array([d.get(key, 0.0) for d in lift.reshape(-1)], dtype=float).reshape(lift.shape)
 
 
