@@ -38,7 +38,7 @@ import time
 import tracemalloc
 
 import numpy as np
-from _states import cases  # benchmarks/_states.py: the random lift-off states
+from _states import FOOT, PULL_OVER, PULL_SWING, RECT, cases, foot_cases  # benchmarks/_states.py
 from torque_limit import torque_limit_rows  # benchmarks/torque_limit.py (issue 15 rows)
 
 import lipsl
@@ -330,30 +330,6 @@ def single_rows(a, rows: list, notes: list, three_d: bool) -> list:
 
 
 # -- finite foot and waist pull (issue 15; rows owned by the finite-foot engineer) ----------
-
-FOOT = {"cop_front": 0.1, "cop_back": 0.05}
-RECT = {**FOOT, "cop_medial": 0.02, "cop_lateral": 0.04}
-PULL_SWING = {"pull_duration": 0.4, "reaction_time": 0.15}  # the pull still acts 0.25 s
-PULL_OVER = {"pull_duration": 0.1, "reaction_time": 0.2}  # over before lift-off
-
-
-def foot_cases(n: int, seed: int = 5) -> dict[str, dict]:
-    """The extension batches: finite foot, CoP rectangle (3D), pulls (SI units)."""
-    base = cases(n, seed)
-    lat = cases(n, seed, lateral=True)
-    rng = np.random.default_rng(seed + 1)
-    force = {"pull_force": rng.uniform(40.0, 120.0, n), "pelvis_height": base["pelvis_height"]}
-    return {
-        "finite foot": {**base, **FOOT},
-        "finite foot 3D (CoP rectangle)": {**lat, **RECT},
-        "pull during the swing": {**force, **PULL_SWING},
-        "pull over before lift-off": {**force, **PULL_OVER},
-        "pull during the swing + finite foot": {**force, **PULL_SWING, **FOOT},
-        "lateral pull during the swing, 3D": {
-            **force, "pull_force_y": -0.5 * force["pull_force"], "swing_y0": -0.2,
-            **PULL_SWING, **RECT,
-        },
-    }  # fmt: skip
 
 
 def foot_rows(a, rows: list, notes: list) -> None:

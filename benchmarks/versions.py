@@ -11,8 +11,10 @@ Usage::
     git worktree add /tmp/lipsl-before 3b3c83a        # the version to compare with
     .venv/bin/python benchmarks/versions.py /tmp/lipsl-before/src src
 
-Each row is the best of ``--repeat`` timings (``timeit``); a batch row is cases per second.
-Ratios are to the same version's ``lipsl.predict(0.6)`` (single calls) or its core batch.
+Each row is the best of ``--repeat`` timings (``timeit``); a batch row is cases per second,
+of wall time and of CPU time (all threads, of the fastest run: the steadier figure on a shared
+machine). Ratios are to the same version's ``lipsl.predict(0.6)`` (single calls) or its core
+batch (time per case).
 """
 
 from __future__ import annotations
@@ -57,19 +59,27 @@ CHILD = textwrap.dedent(
         best = min(timeit.repeat(lambda: lipsl.predict(**kw), number=number, repeat=repeat))
         out["single"][name] = best / number
     sys.path.insert(0, sys.argv[4])  # benchmarks/: the states every benchmark times
-    from _states import cases
+    from _states import cases, foot_cases
     n = 200_000
     states = cases(n, seed=1)
     batches = {
         "core batch": (states, n),
         "finite foot batch": ({**states, "cop_front": 0.1, "cop_back": 0.05}, 20_000),
+        "lateral pull batch (3D, CoP rectangle)":
+            (foot_cases(n)["lateral pull during the swing, 3D"], n),
         "two-step batch": ({**states, "max_step_length": 0.45, "max_steps": 2}, 500),
     }
+    out["cpu"] = {}
     for name, (kw, m) in batches.items():
         kw = {k: v[:m] if np.ndim(v) else v for k, v in kw.items()}
         lipsl.predict(**{k: v[:10] if np.ndim(v) else v for k, v in kw.items()})
-        best = min(timeit.repeat(lambda: lipsl.predict(**kw), number=1, repeat=repeat))
-        out["batch"][name] = m / best
+        wall = cpu = float("inf")
+        for _ in range(repeat):
+            c, t = time.process_time(), time.perf_counter()
+            lipsl.predict(**kw)
+            t, c = time.perf_counter() - t, time.process_time() - c
+            wall, cpu = (t, c) if t < wall else (wall, cpu)
+        out["batch"][name], out["cpu"][name] = m / wall, m / cpu
     print(json.dumps(out))
     """
 )
@@ -102,11 +112,12 @@ def main(argv=None) -> int:
     for name in SINGLE:
         b, f = (r["single"][name] for r in res)
         print(f"{name:52s} {_t(b):>10s} {b / core[0]:8.1f} {_t(f):>10s} {f / core[1]:8.1f}")
-    rate = [r["batch"]["core batch"] for r in res]
-    print(f"{'batch (cases/s)':52s} {'before':>10s} {'/ core':>8s} {'after':>10s} {'/ core':>8s}")
-    for name in res[0]["batch"]:
-        b, f = (r["batch"][name] for r in res)
-        print(f"{name:52s} {b:10,.0f} {rate[0] / b:8.1f} {f:10,.0f} {rate[1] / f:8.1f}")
+    for key, head in (("batch", "batch (cases/s)"), ("cpu", "batch (cases per CPU second)")):
+        rate = [r[key]["core batch"] for r in res]
+        print(f"{head:52s} {'before':>10s} {'/ core':>8s} {'after':>10s} {'/ core':>8s}")
+        for name in res[0][key]:
+            b, f = (r[key][name] for r in res)
+            print(f"{name:52s} {b:10,.0f} {rate[0] / b:8.2f} {f:10,.0f} {rate[1] / f:8.2f}")
     return 0
 
 
