@@ -112,10 +112,11 @@ def solve_foot(a: dict, family: str, touchdown: str):
     }
 
 
-_LABELS = {
-    "x": np.array(["interior", "back edge", "front edge", "point foot"], dtype=object),
-    "y": np.array(["interior", "right edge", "left edge", "point foot"], dtype=object),
+_LABELS = {  # by the solver's label code; the last entry (None) for the cases without a step
+    "x": np.array(["interior", "back edge", "front edge", "point foot", None], dtype=object),
+    "y": np.array(["interior", "right edge", "left edge", "point foot", None], dtype=object),
 }
+_NO_LABEL = 4
 
 
 def _fields(out, a, p, w, t_min, t_max, n, lateral, state):
@@ -157,12 +158,11 @@ def _fields(out, a, p, w, t_min, t_max, n, lateral, state):
 def _region_extras(out, step, plane):
     sfx = "" if plane == "x" else "_y"
     offset = np.where(step, out[_COL[f"land_{plane}"]] - out[_COL[f"capture_{plane}"]], np.nan)
-    codes = np.where(step, out[_COL[f"label_{plane}"]], 0).astype(np.int64)
-    label = np.where(step, _LABELS[plane][codes], None)
+    label = _LABELS[plane][np.where(step, out[_COL[f"label_{plane}"]], _NO_LABEL).astype(np.int64)]
     lo, hi = out[_COL[f"lo_{plane}"]], out[_COL[f"hi_{plane}"]]
     return {
         f"landing_offset{sfx}": offset,
-        f"landing_in_region{sfx}": label.astype(object),
+        f"landing_in_region{sfx}": label,
         f"capture_region_min{sfx}": np.where(step, np.minimum(lo, hi), np.nan),
         f"capture_region_max{sfx}": np.where(step, hi, np.nan),
     }
