@@ -2,8 +2,8 @@
 
 A pull's ``extras["liftoff_state"]`` of :func:`lipsl.predict` shows, for a batch, an object
 array of dictionaries ``{"x0", "v0", "time", "pull_residual"}`` (with ``"y0"``, ``"vy0"``
-after ``"v0"`` in 3D), one per case. Writing them out costs Python work per case, as much as
-half the compiled solve of a batch of lateral pulls (issue 15's profile), so a batch keeps
+after ``"v0"`` in 3D), one per case. Writing them out is Python work per case (a sixth of a
+100,000-case batch of lateral pulls in cProfile, issue 15), so a batch keeps
 :class:`LiftoffStates`, the columns as float arrays: :class:`lipsl.Prediction` writes the
 dictionaries out when a user first reads the extras (:meth:`LiftoffStates.objects`), indexing
 gives one case's dictionary or the columns of the cases picked, and the plausibility checks
