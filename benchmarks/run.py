@@ -27,6 +27,7 @@ It prints one table of throughput, latency and ratios to the lipsl batch.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import platform
@@ -101,6 +102,16 @@ def _process_times(argv: list[str], runs: int, env: dict | None = None) -> str:
     return f"median {statistics.median(walls):.3f} s wall, {statistics.median(cpus):.3f} s CPU"
 
 
+def _rss(pid: int) -> str:
+    """Resident memory of process ``pid`` (Linux ``/proc``), e.g. ``"190 MB"``."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            kb = next(int(line.split()[1]) for line in f if line.startswith("VmRSS:"))
+    except (OSError, StopIteration):
+        return "not measured (no /proc here)"
+    return f"{kb / 1024:.0f} MB"
+
+
 #: A program with one trivial numba kernel cached on disk: the floor of any numba process.
 NUMBA_FLOOR = """import numba
 @numba.njit(cache=True)
@@ -134,16 +145,19 @@ def cli_startup(runs: int = 7) -> list[str]:
             + _process_times(cmd, runs, own),
         ]
         warm = {**os.environ, "LIPSL_WORKER": "auto", "LIPSL_WORKER_DIR": os.path.join(tmp, "w")}
-        subprocess.run([exe, "worker", "start"], capture_output=True, check=True, env=warm)
+        started = subprocess.run(
+            [exe, "worker", "start", "--json"], capture_output=True, check=True, env=warm
+        )
         try:
             lines.append(
                 "lipsl predict --v0 0.4, handed to a warm worker: "
                 + _process_times(cmd, runs, warm)
                 + " (the caller's)"
             )
+            memory = f"the worker's resident memory: {_rss(json.loads(started.stdout)['pid'])}"
         finally:
             subprocess.run([exe, "worker", "stop"], capture_output=True, check=True, env=warm)
-    return [f"{line} over {runs} runs" for line in lines]
+    return [*(f"{line} over {runs} runs" for line in lines), memory]
 
 
 #: CPU time [s] (all threads) of the fastest run of the last :func:`best_time` call.
