@@ -285,3 +285,178 @@ def test_the_warm_up_leaves_no_threads_behind():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["1", "False"]
+
+
+LONG_SWEEP = ["sweep", "--num", "400", "--v0-min", "0.8", "--v0-max", "1.0",
+              "--max-step-length", "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
+
+
+def _running(env, want: int, timeout: float = 30.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while status(env)["commands_running"] != want and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return status(env)["commands_running"] == want
+
+
+def test_a_closed_standard_stream_runs_on_its_own(env):
+    """``<&-``: the socket would take descriptor 0, so the call does not hand over."""
+    started(env)
+    out = subprocess.run([*LIPSL, "predict", "--v0", "0.4", "--json"], env=env,
+                         stdout=subprocess.PIPE, preexec_fn=lambda: os.close(0))  # fmt: skip
+    assert out.returncode == 0
+    assert json.loads(out.stdout)["inputs"]["v0"] == 0.4
+    assert status(env)["commands_served"] == 0
+
+
+def test_a_killed_caller_takes_its_command_with_it(env):
+    """SIGKILL to the caller: the child sees the connection close and ends too."""
+    started(env)
+    proc = subprocess.Popen([*LIPSL, *LONG_SWEEP], env=env, stdout=subprocess.PIPE)
+    assert _running(env, 1)
+    proc.kill()
+    proc.wait(timeout=10)
+    assert _running(env, 0, 10.0)
+
+
+def test_sigterm_ends_the_caller_as_it_ends_an_own_process(env):
+    """SIGTERM: the child dies of it and the caller then dies of the same signal."""
+    started(env)
+    proc = subprocess.Popen([*LIPSL, *LONG_SWEEP], env=env, stdout=subprocess.DEVNULL)
+    assert _running(env, 1)
+    proc.terminate()
+    assert proc.wait(timeout=30) == -signal.SIGTERM
+    assert _running(env, 0, 10.0)
+
+
+def test_an_ignored_signal_stays_ignored(env):
+    """A caller started with SIGHUP ignored (``nohup``): the command runs to its end."""
+    started(env)
+    args = ["sweep", "--num", "30", "--v0-min", "0.8", "--v0-max", "1.0", "--max-step-length",
+            "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
+
+    def ignore_hup():
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+    proc = subprocess.Popen([*LIPSL, *args], env=env, stdout=subprocess.PIPE, preexec_fn=ignore_hup)
+    assert _running(env, 1)
+    proc.send_signal(signal.SIGHUP)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 0
+    assert len(out.decode().strip().splitlines()) == 31  # the header and every case
+
+
+def test_a_failed_write_is_reported_as_by_an_own_process(env):
+    """Standard output on a full device: the same exit status and last line of stderr."""
+    started(env)
+    with open("/dev/full", "w") as full:
+        via = subprocess.run([*LIPSL, "predict", "--v0", "0.4"], env=env, stdout=full,
+                             stderr=subprocess.PIPE)  # fmt: skip
+        own = {**env, "LIPSL_WORKER": "off"}
+        alone = subprocess.run([*LIPSL, "predict", "--v0", "0.4"], env=own, stdout=full,
+                               stderr=subprocess.PIPE)  # fmt: skip
+    assert via.returncode == alone.returncode != 0
+    assert via.stderr.splitlines()[-1] == alone.stderr.splitlines()[-1]
+
+
+def test_a_silent_connection_does_not_stall_the_others(env):
+    """A connection that sends nothing is dropped after a moment; calls go on being served."""
+    state = started(env)
+    idle = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    idle.connect(state["socket"])
+    try:
+        t = time.perf_counter()
+        assert lipsl(["predict", "--v0", "0.4"], env).returncode == 0
+        assert time.perf_counter() - t < 4.5  # below the caller's own 5 s hand-over timeout
+    finally:
+        idle.close()
+    assert status(env)["commands_served"] == 1
+
+
+def test_bad_requests_leave_the_worker_serving_without_leaks(env):
+    """Not JSON, not an object, a short body with descriptors: refused, descriptors closed."""
+    state = started(env)
+    fds = len(os.listdir(f"/proc/{state['pid']}/fd")) if os.path.isdir("/proc") else None
+    read, write = os.pipe()
+    for body, claimed in ((b"[1, 2]", 6), (b"nonsense", 8), (b"{", 1000)):
+        with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+            s.connect(state["socket"])
+            socket.send_fds(s, [_worker.HEADER.pack(claimed)], [0, write, 2])
+            s.sendall(body)
+            s.shutdown(socket.SHUT_WR)
+            s.recv(1)
+    os.close(write)
+    assert os.read(read, 1) == b""  # the worker kept no copy of the pipe's write end
+    os.close(read)
+    assert status(env)["pid"] == state["pid"]
+    if fds is not None:
+        assert len(os.listdir(f"/proc/{state['pid']}/fd")) == fds
+    assert lipsl(["predict", "--v0", "0.4"], env).returncode == 0
+
+
+def test_a_worker_without_its_sockets_key_does_not_serve(env):
+    """A worker that imported another lipsl (another key than its socket's) exits, logged."""
+    base = Path(env["LIPSL_WORKER_DIR"])
+    base.mkdir(mode=0o700, parents=True, exist_ok=True)
+    wrong = str(base / "worker-00000000000000000000.sock")
+    code = "import sys; from lipsl.cli._worker_process import main; sys.exit(main(sys.argv[1]))"
+    out = subprocess.run([sys.executable, "-c", code, wrong], env=env, capture_output=True,
+                         timeout=120)  # fmt: skip
+    assert out.returncode == 1
+    assert "key is not the one of" in out.stderr.decode()
+    assert not os.path.exists(wrong)
+
+
+def test_a_new_worker_stops_the_older_ones_of_its_package(env):
+    """Another key for the same package (here another environment): the old worker stops."""
+    first = started(env)
+    other = {**env, "LIPSL_TEST_KEY": "1"}
+    second = started(other)
+    assert second["pid"] != first["pid"]
+    deadline = time.monotonic() + 10
+    while status(env)["running"] and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not status(env)["running"]
+
+
+def test_a_relative_socket_directory(env, tmp_path):
+    """``LIPSL_WORKER_DIR`` relative to the caller's directory: made absolute, served."""
+    env["LIPSL_WORKER_DIR"] = "w"
+    out = lipsl(["worker", "start", "--json"], env, cwd=tmp_path, timeout=120)
+    assert out.returncode == 0, out.stderr
+    state = json.loads(out.stdout)
+    assert state["socket"].startswith(str(tmp_path / "w"))
+    assert lipsl(["predict", "--v0", "0.4"], env, cwd=tmp_path).returncode == 0
+    assert lipsl(["worker", "stop"], env, cwd=tmp_path).returncode == 0
+
+
+def test_the_layers_are_attributes_of_the_package():
+    """``lipsl.model`` and the other layers load on first access, as an eager import had them."""
+    import lipsl
+
+    assert lipsl.model.body.Body is lipsl.Body
+    assert callable(lipsl.predict)
+    assert {"model", "swing", "step", "recovery"} <= set(dir(lipsl))
+
+
+def test_a_command_runs_only_after_its_caller_says_go(env, tmp_path):
+    """A caller that gives up after the child's pid (and runs the command itself) never gets
+    the command run twice: without ``go`` the child exits having done nothing."""
+    from lipsl.cli import _handover
+
+    state = started(env)
+    target = tmp_path / "sim.png"
+    relay = _handover._Relay()
+    try:
+        message = _handover._state(
+            [LIPSL[0], "simulate", "--v0", "0.4", "--plot", str(target)], relay
+        )
+    finally:
+        relay.restore()  # this test process's own signal handlers again
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+        s.connect(state["socket"])
+        _worker.send(s, message, [0, 1, 2])
+        pid = _handover.PID.unpack(_worker.receive_exact(s, _handover.PID.size))[0]
+        assert pid > 0
+    assert _running(env, 0, 10.0)
+    assert not target.exists()
+    assert status(env)["commands_served"] == 1  # forked, then declined to run

@@ -62,8 +62,17 @@ _HOME = {
 }
 
 
+#: The layers, reachable as attributes (``lipsl.model``) as after an eager import.
+_LAYERS = frozenset(
+    {"analyses", "baselines", "cli", "data", "model", "plots", "prediction", "recovery", "step",
+     "swing"}
+)  # fmt: skip
+
+
 def __getattr__(name: str):
     """Load a name of :data:`__all__` from its module on first access, then keep it here."""
+    if name in _LAYERS:
+        return importlib.import_module(f".{name}", __name__)  # the import binds it here
     home = _HOME.get(name)
     if home is None:
         raise AttributeError(f"module 'lipsl' has no attribute {name!r}")
@@ -74,7 +83,7 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     """The module's names and every public name, loaded or not."""
-    return sorted(set(globals()) | set(__all__))
+    return sorted(set(globals()) | set(__all__) | _LAYERS)
 
 
 class _Package(ModuleType):

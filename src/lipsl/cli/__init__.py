@@ -7,7 +7,8 @@ a warm worker when one runs for this installation and is started in one afterwar
 tens of milliseconds. ``LIPSL_WORKER=off`` runs every call in its own process.
 :func:`main` with an argument list always runs the command in the calling process.
 
-This module imports only :mod:`lipsl.cli._worker` (the standard library): the names of
+This module imports only :mod:`lipsl.cli._handover` and :mod:`lipsl.cli._worker` (the
+standard library): the names of
 :mod:`lipsl.cli._app` load on first access (PEP 562).
 """
 
@@ -17,7 +18,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from . import _worker
+from . import _handover, _worker
 
 __all__ = ["main"]
 
@@ -48,7 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if argv is not None:
         return importlib.import_module("._app", __name__).main(argv)
     try:
-        status = _worker.delegate(sys.argv)
+        status = _handover.delegate(sys.argv)
         if status is not None:
             return status
         status = importlib.import_module("._app", __name__).main(sys.argv[1:])

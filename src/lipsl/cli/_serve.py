@@ -1,37 +1,43 @@
 """The worker's side of :mod:`lipsl.cli._worker`: warm up once, then fork a child per command.
 
 The parent loads the command line and lipsl, runs one sagittal and one 3D prediction (which
-loads the compiled core from numba's disk cache) and then only accepts connections, forks and
-reaps: it never runs a command itself, so that no command's state (module globals, matplotlib
-figures, warning registries, random state) reaches the next one. Each child takes over the
-caller's descriptors, directory, environment and umask, reseeds the random generators, runs
-:func:`lipsl.cli._app.main` and sends back the exit status.
+loads the compiled core from numba's disk cache), checks that it has its socket's key and
+then only accepts connections, forks and reaps: it never runs a command itself, so that no
+command's state (module globals, matplotlib figures, warning registries, random state)
+reaches the next one. The children are :func:`lipsl.cli._child.run_child`.
 """
 
 from __future__ import annotations
 
-import io
+import glob
 import json
 import os
-import random
 import select
-import signal
 import socket
 import struct
 import sys
 import time
-import traceback
-
-import numpy as np
 
 from ..predict import predict
 from . import _app
-from ._worker import _HEADER, _PID, _STATUS, _recv_exact, idle_seconds
+from ._child import run_child
+from ._worker import (
+    HEADER,
+    _package,
+    idle_seconds,
+    key,
+    peer_is_us,
+    receive_exact,
+    request,
+    send,
+)
 
-__all__ = ["serve"]
+__all__ = ["serve", "warm_up"]
 
 #: Seconds between two checks for finished children and for the idle time.
 TICK = 1.0
+#: Seconds a connection may take to send its request (a silent one must not stall others).
+REQUEST_TIMEOUT = 2.0
 
 
 def warm_up() -> None:
@@ -41,134 +47,129 @@ def warm_up() -> None:
     predict(0.4, vy0=-0.1, swing_y0=-0.2)
 
 
-def _peer_is_us(conn: socket.socket) -> bool:
-    """The caller runs as this user (Linux ``SO_PEERCRED``; elsewhere the 0700 directory)."""
-    if not hasattr(socket, "SO_PEERCRED"):
-        return True
-    creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
-    return struct.unpack("3i", creds)[1] == os.getuid()
-
-
 def _receive(conn: socket.socket) -> tuple[dict, list[int]]:
-    head, fds, _, _ = socket.recv_fds(conn, _HEADER.size, 3)
-    head += _recv_exact(conn, _HEADER.size - len(head))
-    body = _recv_exact(conn, _HEADER.unpack(head)[0])
-    return json.loads(body), fds
+    """The request on ``conn`` (as :func:`lipsl.cli._worker.send` sent it) and its descriptors.
 
-
-def _streams(encodings: list[str]) -> None:
-    """New ``sys.stdin/stdout/stderr`` on the caller's descriptors 0, 1, 2."""
-    sys.stdin = io.TextIOWrapper(open(0, "rb", closefd=False), encoding=encodings[0])
-    for fd, name in ((1, "stdout"), (2, "stderr")):
-        raw = open(fd, "wb", buffering=0, closefd=False)
-        errors = "backslashreplace" if fd == 2 else "strict"
-        line = os.isatty(fd) or fd == 2
-        stream = io.TextIOWrapper(io.BufferedWriter(raw), encoding=encodings[1], errors=errors,
-                                  line_buffering=line, write_through=fd == 2)  # fmt: skip
-        setattr(sys, name, stream)
-
-
-def _run_child(conn: socket.socket, message: dict, fds: list[int]) -> int:
-    """In the forked child: become the caller's process, run its command, return the status."""
-    signal.signal(signal.SIGINT, signal.default_int_handler)
-    for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGCHLD):
-        signal.signal(sig, signal.SIG_DFL)
-    for target, fd in enumerate(fds):
-        os.dup2(fd, target)
-        os.close(fd)
-    os.chdir(message["cwd"])
-    os.umask(message["umask"])
-    os.environ.clear()
-    os.environ.update(message["env"])
-    _streams(message["encoding"])
-    sys.argv = list(message["argv"])
-    random.seed()
-    np.random.seed()  # noqa: NPY002 (the legacy global state a fresh process would draw anew)
-    conn.sendall(_PID.pack(os.getpid()))
+    The descriptors are closed here when the request is bad (``ValueError``/``OSError``).
+    """
+    conn.settimeout(REQUEST_TIMEOUT)
+    head, fds, _, _ = socket.recv_fds(conn, HEADER.size, 3)
     try:
-        status = _app.main(sys.argv[1:])
-    except SystemExit as exc:  # argparse's --help and --version, and sys.exit in a command
-        status = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
-        if isinstance(exc.code, str):
-            print(exc.code, file=sys.stderr)
-    except BaseException:  # as an own process would: the traceback on stderr, status 1
-        traceback.print_exc()
-        status = 1
-    for stream in (sys.stdout, sys.stderr):
+        head += receive_exact(conn, HEADER.size - len(head))
+        body = receive_exact(conn, HEADER.unpack(head)[0])
+        message = json.loads(body)
+        if not isinstance(message, dict):
+            raise ValueError("not a JSON object")
+    except BaseException:
+        for fd in fds:
+            os.close(fd)
+        raise
+    return message, fds
+
+
+class Worker:
+    """The serving loop's state: socket, lock, children, counters."""
+
+    def __init__(self, path: str, lock) -> None:
+        self.path, self.lock = path, lock
+        self.idle = idle_seconds()
+        self.children: set[int] = set()
+        self.started = self.last = time.monotonic()
+        self.served = 0
+        self.listener: socket.socket | None = None
+
+    def state(self, stopping: bool) -> dict:
+        """The answer to ``status`` and ``stop``."""
+        return {"pid": os.getpid(), "socket": self.path, "package": _package(),
+                "idle_timeout": self.idle, "uptime": time.monotonic() - self.started,
+                "commands_served": self.served, "commands_running": len(self.children),
+                "stopping": stopping}  # fmt: skip
+
+    def reap(self) -> None:
+        """Collect finished children; the idle time counts from the last one's end."""
+        for pid in list(self.children):
+            done, _ = os.waitpid(pid, os.WNOHANG)
+            if done:
+                self.children.discard(pid)
+                self.last = time.monotonic()
+
+    def handle(self, conn: socket.socket) -> bool:
+        """Answer one connection; False when told to stop."""
+        message, fds = _receive(conn)
+        kind = message.get("kind")
+        if kind != "run":
+            for fd in fds:
+                os.close(fd)
+            if kind in ("status", "stop"):
+                send(conn, self.state(kind == "stop"))
+            return kind != "stop"
         try:
-            stream.flush()
-        except (BrokenPipeError, OSError):
-            pass
-    return status
+            pid = os.fork()
+        except OSError:
+            pid = -1
+        if pid == 0:
+            self.listener.close()
+            self.lock.close()
+            run_child(conn, message, fds)  # never returns
+        for fd in fds:
+            os.close(fd)
+        if pid > 0:
+            self.children.add(pid)
+            self.served += 1
+        return True
+
+    def loop(self) -> None:
+        """Accept, fork and reap until idle or stopped."""
+        running = True
+        while running:
+            self.reap()
+            if not self.children and time.monotonic() - self.last > self.idle:
+                break
+            if not select.select([self.listener], [], [], TICK)[0]:
+                continue
+            conn, _ = self.listener.accept()
+            with conn:
+                self.last = time.monotonic()
+                if not peer_is_us(conn):
+                    continue
+                try:
+                    running = self.handle(conn)
+                except (OSError, ValueError, struct.error):
+                    continue  # a caller that went away or spoke nonsense; the worker goes on
 
 
-def _handle(conn: socket.socket, listener: socket.socket, lock, children: set[int]) -> dict:
-    """Answer one connection; a ``run`` forks a child (its pid joins ``children``)."""
-    message, fds = _receive(conn)
-    if message.get("kind") != "run":
-        return message
-    pid = os.fork()
-    if pid == 0:  # the child
-        try:
-            listener.close()
-            lock.close()
-            status = _run_child(conn, message, fds)
-            conn.sendall(_STATUS.pack(status))
-        finally:
-            os._exit(0)  # the caller has the status; the child never returns into the loop
-    children.add(pid)
-    for fd in fds:
-        os.close(fd)
-    return message
-
-
-def _reap(children: set[int]) -> None:
-    for pid in list(children):
-        done, _ = os.waitpid(pid, os.WNOHANG)
-        if done:
-            children.discard(pid)
+def _stop_older(path: str) -> None:
+    """Stop the other workers of this package (older keys: the source has changed since)."""
+    for other in glob.glob(os.path.join(os.path.dirname(path), "worker-*.sock")):
+        if other != path:
+            state = request("status", other, 0.5)
+            if state is not None and state.get("package") == _package():
+                request("stop", other, 0.5)
 
 
 def serve(path: str, lock) -> int:
-    """Warm up, listen on ``path`` and serve until idle (see :mod:`lipsl.cli._worker`)."""
-    idle = idle_seconds()
+    """Warm up, listen on ``path`` and serve until idle (see :mod:`lipsl.cli._worker`).
+
+    Exit status 1, without serving, when this process's key is not the socket's (it imported
+    another lipsl or sees another environment than the call that started it).
+    """
+    worker = Worker(path, lock)
     warm_up()
+    if os.path.basename(path) != f"worker-{key()}.sock":
+        print(f"lipsl worker: this process's key is not the one of {path}", file=sys.stderr)
+        return 1
+    _stop_older(path)
     if os.path.exists(path):
         os.unlink(path)  # a stale socket: the lock says no other worker owns it
-    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    listener.bind(path)
+    worker.listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    worker.listener.bind(path)
     os.chmod(path, 0o600)
-    listener.listen(64)
+    worker.listener.listen(64)
     inode = os.stat(path).st_ino
-    children: set[int] = set()
-    started = last = time.monotonic()
-    served = 0
-    running = True
-    while running:
-        _reap(children)
-        if not children and time.monotonic() - last > idle:
-            break
-        if not select.select([listener], [], [], TICK)[0]:
-            continue
-        conn, _ = listener.accept()
-        with conn:
-            last = time.monotonic()
-            if not _peer_is_us(conn):
-                continue
-            try:
-                kind = _handle(conn, listener, lock, children).get("kind")
-            except (OSError, ValueError, struct.error):
-                continue  # a caller that went away or spoke nonsense; the worker goes on
-            served += kind == "run"
-            if kind in ("status", "stop"):
-                answer = {"pid": os.getpid(), "socket": path, "idle_timeout": idle,
-                          "uptime": time.monotonic() - started, "commands_served": served,
-                          "commands_running": len(children),
-                          "stopping": kind == "stop"}  # fmt: skip
-                body = json.dumps(answer).encode()
-                conn.sendall(_HEADER.pack(len(body)) + body)
-                running = kind != "stop"
-    if os.path.exists(path) and os.stat(path).st_ino == inode:
-        os.unlink(path)
-    lock.close()
+    try:
+        worker.loop()
+    finally:
+        if os.path.exists(path) and os.stat(path).st_ino == inode:
+            os.unlink(path)
+        lock.close()
     return 0

@@ -11,28 +11,32 @@ worker process pays it once; each later command runs in a child forked from it.
 How
 ---
 * A ``lipsl`` call finds no worker: it runs in its own process, as always, then starts one in
-  the background (detached: its own session, no terminal, standard streams on ``/dev/null``).
-  ``LIPSL_WORKER=off`` turns this off; every call then runs in its own process.
+  the background (detached: its own session, no terminal, its error output in a log file
+  beside the socket). ``LIPSL_WORKER=off`` turns this off; every call then runs on its own.
 * A later call connects to the worker's Unix socket and passes it its standard input, output
   and error (the file descriptors themselves, ``SCM_RIGHTS``), its arguments, working
-  directory, environment and umask. The worker forks; the child takes over these, runs the
-  command exactly as an own process would (:func:`lipsl.cli._app.main`) and sends back the
-  exit status. SIGINT (Ctrl-C), SIGTERM and SIGHUP of the caller are passed on to the child.
-* One worker per installation: the socket's name is a digest of the interpreter and its
-  flags, of every file of the package (path, size, modification time), of the site-packages
-  directories (their modification times: an install or upgrade changes them) and of the
-  environment variables read at import or start-up (:data:`KEYED_ENV`). Editing lipsl or
-  changing one of these makes the next call start a new worker; the old one is no longer
-  reached and exits when idle.
+  directory, environment, umask, niceness, CPU affinity, resource limits, the signals it
+  ignores and its streams' encodings and buffering (:mod:`lipsl.cli._handover`). The worker
+  forks; the child takes all of these over, or declines, and the call then runs on its own
+  (:mod:`lipsl.cli._child`). The call confirms before the child runs anything, so a command
+  never runs twice. Signals to the caller (Ctrl-C, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1/2,
+  Ctrl-Z and SIGCONT) reach the child; a child whose caller dies is killed.
+* One worker per installation: the socket's name is a digest (:func:`key`) of the
+  interpreter and its flags, of the import path, of every file of the package (path, size,
+  modification time), of the site-packages directories (their modification times: an install
+  or upgrade changes them) and of the environment variables read at import or start-up
+  (:data:`KEYED_ENV`). The worker checks after its imports that it has the key of its socket.
+  Editing lipsl makes the next call start a new worker, which stops the old ones of the same
+  package.
 * The socket is in a directory only the user may enter (``LIPSL_WORKER_DIR``, else
   ``$XDG_RUNTIME_DIR/lipsl``, else ``$TMPDIR/lipsl-<uid>``; mode 0700, owned by the user); a
-  directory that is not so is not used. On Linux the worker also checks the caller's uid.
+  directory that is not so is not used. On Linux each side also checks the other's uid.
 * The worker exits after ``LIPSL_WORKER_IDLE`` seconds without a call (default 600) or on
   ``lipsl worker stop``. ``lipsl explore`` and ``lipsl worker`` always run in their own process.
 * Without Unix sockets that pass descriptors (Windows), every call runs in its own process.
 
-This module imports only the standard library at its top: a call that hands its work over
-never imports numpy or numba.
+This module and :mod:`lipsl.cli._handover` import only the standard library: a call that
+hands its work over never imports numpy or numba.
 """
 
 from __future__ import annotations
@@ -40,37 +44,39 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import signal
 import socket
 import struct
 import sys
 
 __all__ = [
-    "delegate",
+    "connect",
     "idle_seconds",
+    "key",
     "launch",
     "mode",
+    "private_dir",
+    "receive_exact",
     "request",
+    "send",
     "socket_path",
     "spawn",
     "take_lock",
 ]
 
 #: Bumped when the messages between caller and worker change (part of the socket's name).
-PROTOCOL = 1
-#: Environment variables (prefixes) that modules read at import: part of the worker's key.
-KEYED_ENV = ("NUMBA_", "PYTHON", "MPL", "OMP_", "OPENBLAS_", "MKL_", "LIPSL_", "LANG", "LC_")
+PROTOCOL = 2
+#: Environment variables (prefixes) read at import or start-up: part of the worker's key.
+KEYED_ENV = ("NUMBA_", "PYTHON", "MPL", "OMP_", "OPENBLAS_", "MKL_", "GOTO_", "BLIS_", "KMP_",
+             "NPY_", "SCIPY_", "LLVMLITE_", "LIPSL_", "LANG", "LC_")  # fmt: skip
 #: Commands that never run in the worker (long-running, or managing the worker itself).
 OWN_PROCESS = frozenset({"explore", "worker"})
 #: Seconds a caller waits for the worker to take its command before running it itself.
-HANDOVER_TIMEOUT = 10.0
+HANDOVER_TIMEOUT = 5.0
 #: Longest socket path [bytes] (the system limit is 104 on macOS, 108 on Linux).
 MAX_SOCKET_PATH = 100
+HEADER = struct.Struct("!Q")  # length of the JSON message that follows
 _OFF = frozenset({"off", "0", "no", "false"})
 _ON = frozenset({"", "auto", "on", "1", "yes", "true"})
-_HEADER = struct.Struct("!Q")  # length of the JSON request that follows
-_PID = struct.Struct("!q")
-_STATUS = struct.Struct("!i")
 
 
 def mode() -> bool:
@@ -107,15 +113,15 @@ def idle_seconds() -> float:
     return value
 
 
-def _private_dir() -> str | None:
+def private_dir() -> str | None:
     """The directory of the sockets, created 0700; None when it is not the user's alone."""
     base = os.environ.get("LIPSL_WORKER_DIR")
     if not base:
         runtime = os.environ.get("XDG_RUNTIME_DIR")
         tmp = os.environ.get("TMPDIR") or "/tmp"
-        base = (
-            os.path.join(runtime, "lipsl") if runtime else os.path.join(tmp, f"lipsl-{os.getuid()}")
-        )
+        mine = f"lipsl-{os.getuid()}"
+        base = os.path.join(runtime, "lipsl") if runtime else os.path.join(tmp, mine)
+    base = os.path.abspath(base)
     try:
         os.makedirs(base, mode=0o700, exist_ok=True)
         st = os.lstat(base)
@@ -125,12 +131,18 @@ def _private_dir() -> str | None:
     return base if own and os.path.isdir(base) and not os.path.islink(base) else None
 
 
-def _key() -> str:
+def _package() -> str:
+    return os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def key() -> str:
     """Digest of what a worker must share with its callers (see the module docstring)."""
     h = hashlib.sha256()
-    package = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    flags = repr((sys.flags, sys.warnoptions, sorted(getattr(sys, "_xoptions", {}).items())))
-    for part in (str(PROTOCOL), sys.executable, sys.version, flags, package):
+    names = [k for k in dir(sys.flags) if not k.startswith(("_", "n_"))]
+    skip = {"count", "index", "safe_path"}  # the worker runs with -P and sets its path itself
+    flags = {k: getattr(sys.flags, k) for k in names if k not in skip}
+    opts = (sorted(flags.items()), sys.warnoptions, sorted(getattr(sys, "_xoptions", {}).items()))
+    for part in (str(PROTOCOL), sys.executable, sys.version, repr(opts), json.dumps(sys.path)):
         h.update(part.encode() + b"\0")
     for entry in sys.path:  # an install or upgrade of a dependency changes these directories
         if entry.endswith("-packages") and os.path.isdir(entry):
@@ -138,13 +150,16 @@ def _key() -> str:
     for name in sorted(k for k in os.environ if k.startswith(KEYED_ENV)):
         if not name.startswith("LIPSL_WORKER"):
             h.update(f"{name}={os.environ[name]}\0".encode())
+    package = _package()
     for root, dirs, files in os.walk(package):
         dirs[:] = sorted(d for d in dirs if d != "__pycache__")
         for name in sorted(files):
-            st = os.stat(os.path.join(root, name))
-            h.update(
-                f"{os.path.relpath(root, package)}/{name}:{st.st_size}:{st.st_mtime_ns}\0".encode()
-            )
+            try:  # editors' lock files may dangle, temporary files vanish
+                st = os.lstat(os.path.join(root, name))
+            except OSError:
+                continue
+            entry = f"{os.path.relpath(root, package)}/{name}:{st.st_size}:{st.st_mtime_ns}"
+            h.update(entry.encode() + b"\0")
     return h.hexdigest()[:20]
 
 
@@ -153,27 +168,45 @@ def socket_path() -> str | None:
 
     None when there is no private directory, or its path is too long for a Unix socket.
     """
-    base = _private_dir()
-    path = None if base is None else os.path.join(base, f"worker-{_key()}.sock")
+    base = private_dir()
+    path = None if base is None else os.path.join(base, f"worker-{key()}.sock")
     return path if path is not None and len(os.fsencode(path)) <= MAX_SOCKET_PATH else None
 
 
-def _command(argv: list[str]) -> str | None:
+def command_of(argv: list[str]) -> str | None:
+    """The command an argument list (``sys.argv``) names: its first word after the program."""
     return next((a for a in argv[1:] if not a.startswith("-")), None)
 
 
-def _connect(path: str, timeout: float | None) -> socket.socket | None:
+def _peer_uid(conn: socket.socket) -> int | None:
+    if not hasattr(socket, "SO_PEERCRED"):
+        return None
+    creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
+    return struct.unpack("3i", creds)[1]
+
+
+def peer_is_us(conn: socket.socket) -> bool:
+    """The other end runs as this user (Linux ``SO_PEERCRED``; elsewhere the 0700 directory)."""
+    uid = _peer_uid(conn)
+    return uid is None or uid == os.getuid()
+
+
+def connect(path: str, timeout: float) -> socket.socket | None:
+    """A connection to the worker on ``path``, or None (no worker, or not this user's)."""
     s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     s.settimeout(timeout)
     try:
         s.connect(path)
+        if peer_is_us(s):
+            return s
     except OSError:
-        s.close()
-        return None
-    return s
+        pass
+    s.close()
+    return None
 
 
-def _recv_exact(conn: socket.socket, n: int) -> bytes:
+def receive_exact(conn: socket.socket, n: int) -> bytes:
+    """``n`` bytes from ``conn``, or fewer if it closes first."""
     data = b""
     while len(data) < n:
         chunk = conn.recv(n - len(data))
@@ -183,111 +216,74 @@ def _recv_exact(conn: socket.socket, n: int) -> bytes:
     return data
 
 
-def _send(conn: socket.socket, message: dict, fds: list[int]) -> None:
+def send(conn: socket.socket, message: dict, fds: list[int] = ()) -> None:
+    """Send ``message`` as length-prefixed JSON, with the descriptors ``fds`` attached."""
     body = json.dumps(message).encode()
-    socket.send_fds(conn, [_HEADER.pack(len(body))], fds)
+    socket.send_fds(conn, [HEADER.pack(len(body))], list(fds))
     conn.sendall(body)
 
 
-def request(kind: str, path: str | None = None) -> dict | None:
-    """Ask the worker for ``"status"`` or ``"stop"``; its answer, or None when none runs."""
+def receive(conn: socket.socket) -> dict:
+    """The JSON object :func:`send` sent (``ValueError`` if it is not one)."""
+    head = receive_exact(conn, HEADER.size)
+    message = json.loads(receive_exact(conn, HEADER.unpack(head)[0]))
+    if not isinstance(message, dict):
+        raise ValueError("not a JSON object")
+    return message
+
+
+def request(kind: str, path: str | None = None, timeout: float = HANDOVER_TIMEOUT) -> dict | None:
+    """Ask the worker for ``"status"`` or ``"stop"``; its answer, or None when none answers."""
     path = socket_path() if path is None else path
-    conn = None if path is None else _connect(path, HANDOVER_TIMEOUT)
+    conn = None if path is None else connect(path, timeout)
     if conn is None:
         return None
     with conn:
         try:
-            _send(conn, {"kind": kind}, [])
-            n = _HEADER.unpack(_recv_exact(conn, _HEADER.size))[0]
-            return json.loads(_recv_exact(conn, n))
+            send(conn, {"kind": kind})
+            return receive(conn)
         except (OSError, ValueError, struct.error):
             return None
 
 
-def delegate(argv: list[str]) -> int | None:
-    """Run ``argv`` (``sys.argv``) in the worker; its exit status, or None to run it here.
+def launch(path: str, stderr=None):
+    """Start a worker for the socket ``path``, detached; the :class:`subprocess.Popen`.
 
-    None when workers are off, the command is one of :data:`OWN_PROCESS`, no worker answers,
-    or it does not take the command within :data:`HANDOVER_TIMEOUT` (it then never runs it).
+    It runs in its own session in ``/`` with this interpreter, its flags and ``-P``, and this
+    process's import path (so that it imports the same lipsl); standard input and output on
+    ``/dev/null``, error output on ``stderr`` (default: the log file ``path + ".log"``).
     """
-    if not mode():
-        return None
-    idle_seconds()  # a bad setting is reported before the command runs, not after
-    if _command(argv) in OWN_PROCESS:
-        return None
-    path = socket_path()
-    conn = None if path is None else _connect(path, HANDOVER_TIMEOUT)
-    if conn is None:
-        return None
-    with conn:
-        try:
-            streams = [getattr(s, "encoding", None) or "utf-8" for s in (sys.stdin, sys.stdout)]
-            message = {"kind": "run", "argv": list(argv), "cwd": os.getcwd(),
-                       "env": dict(os.environ), "umask": _umask(), "encoding": streams}  # fmt: skip
-            _send(conn, message, [0, 1, 2])
-            pid = _PID.unpack(_recv_exact(conn, _PID.size))[0]
-        except (OSError, struct.error):
-            return None  # the child runs nothing until it has sent its pid
-        conn.settimeout(None)
-        return _wait(conn, pid)
+    import subprocess  # the in-process path only: a hand-over never needs it
 
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def _wait(conn: socket.socket, pid: int) -> int:
-    """Pass signals on to the child ``pid`` until its exit status arrives on ``conn``."""
-    forwarded: list[int] = []
-
-    def forward(signum, frame):
-        forwarded.append(signum)
-        try:
-            os.kill(pid, signum)
-        except ProcessLookupError:
-            pass
-
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        signal.signal(sig, forward)
-    data = _recv_exact(conn, _STATUS.size)
-    if len(data) == _STATUS.size:
-        return _STATUS.unpack(data)[0]
-    if forwarded:
-        return 128 + forwarded[-1]
-    print("lipsl: error: the worker's process ended without an exit status", file=sys.stderr)
-    return 1
+    code = (
+        "import json, sys; sys.path[:] = json.loads(sys.argv[2]); "
+        "from lipsl.cli._worker_process import main; sys.exit(main(sys.argv[1]))"
+    )
+    flags = subprocess._args_from_interpreter_flags()  # as multiprocessing passes them on
+    log = open(path + ".log", "w") if stderr is None else None  # noqa: SIM115
+    try:
+        return subprocess.Popen(
+            [sys.executable, *flags, "-P", "-c", code, path, json.dumps(sys.path)],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=log if stderr is None else stderr,
+            cwd="/",
+            start_new_session=True,
+            close_fds=True,
+        )
+    finally:
+        if log is not None:
+            log.close()
 
 
 def spawn(argv: list[str]) -> None:
     """Start a worker in the background for later calls (after ``argv`` ran in this process)."""
-    if not mode() or _command(argv) in OWN_PROCESS:
+    if not mode() or command_of(argv) in OWN_PROCESS:
         return
     path = socket_path()
-    if path is None or os.path.exists(path) and request("status", path) is not None:
+    if path is None or os.path.exists(path) and request("status", path, 1.0) is not None:
         return
     launch(path)
-
-
-def launch(path: str, stderr: int | None = None):
-    """Start ``python -m lipsl.cli._worker_process path`` detached; the :class:`subprocess.Popen`.
-
-    Its own session, working directory ``/``, ``-P`` (no directory prepended to its import
-    path) and this interpreter's flags; standard streams on ``/dev/null`` (``stderr``: else).
-    """
-    import subprocess  # the in-process path only: a hand-over never needs it
-
-    flags = subprocess._args_from_interpreter_flags()  # as multiprocessing passes them on
-    return subprocess.Popen(
-        [sys.executable, *flags, "-P", "-m", "lipsl.cli._worker_process", path],
-        stdin=subprocess.DEVNULL,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL if stderr is None else stderr,
-        cwd="/",
-        start_new_session=True,
-        close_fds=True,
-    )
 
 
 def take_lock(path: str):

@@ -1,4 +1,4 @@
-"""Entry point of a worker process: ``python -P -m lipsl.cli._worker_process SOCKET``.
+"""Entry point of a worker process (:func:`lipsl.cli._worker.launch` starts it).
 
 It takes the socket's lock first (:func:`lipsl.cli._worker.take_lock`) and only then loads
 lipsl and serves (:func:`lipsl.cli._serve.serve`): a second worker started for the same
@@ -7,9 +7,9 @@ socket, while the first is still warming up, exits at once without loading numpy
 
 from __future__ import annotations
 
-import sys
-
 from ._worker import take_lock
+
+__all__ = ["main"]
 
 
 def main(path: str) -> int:
@@ -20,7 +20,3 @@ def main(path: str) -> int:
     from ._serve import serve  # after the lock, so that a second worker never loads lipsl
 
     return serve(path, lock)
-
-
-if __name__ == "__main__":
-    sys.exit(main(sys.argv[1]))

@@ -8,8 +8,9 @@ starts one at once (and waits until it answers), stops it, or shows its state.
 from __future__ import annotations
 
 import argparse
+import glob
 import json
-import subprocess
+import os
 import sys
 import time
 
@@ -36,6 +37,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "[s] and idle timeout [s]; start: start one now and wait until it answers; stop: stop it",
     )
     parser.add_argument("--json", action="store_true", help="print the state as JSON")
+    parser.add_argument(
+        "--all",
+        action="store_true",
+        help="stop: every worker of this user's socket directory (other installations too)",
+    )
 
 
 def _print(state: dict | None, args: argparse.Namespace, path: str | None) -> None:
@@ -55,24 +61,34 @@ def _start(path: str) -> dict:
     state = _worker.request("status", path)
     if state is not None:
         return state
-    worker = _worker.launch(path, subprocess.PIPE)
+    worker = _worker.launch(path)  # its error output goes to the log beside the socket
     deadline = time.monotonic() + START_TIMEOUT
     while time.monotonic() < deadline:
-        state = _worker.request("status", path)
+        state = _worker.request("status", path, 1.0)
         if state is not None:
-            worker.stderr.close()
             return state
-        if worker.poll() is not None and worker.returncode != 0:
-            lines = worker.stderr.read().decode(errors="replace").strip().splitlines()
-            raise RuntimeError(
-                f"the worker failed to start: {lines[-1] if lines else worker.returncode}"
-            )
+        if worker.poll() is not None and _worker.request("status", path, 1.0) is None:
+            with open(path + ".log", errors="replace") as f:
+                lines = f.read().strip().splitlines()
+            last = lines[-1] if lines else f"exit status {worker.returncode}"
+            raise RuntimeError(f"the worker failed to start: {last} (log {path}.log)")
         time.sleep(0.05)
     raise RuntimeError(f"the worker did not answer within {START_TIMEOUT:g} s")
 
 
+def _stop(path: str, every: bool) -> None:
+    paths = glob.glob(os.path.join(os.path.dirname(path), "worker-*.sock")) if every else [path]
+    stopped = sum(_worker.request("stop", p, 1.0) is not None for p in paths)
+    if not every:
+        print("lipsl worker: stopped" if stopped else "lipsl worker: none running")
+    else:
+        print(f"lipsl worker: {stopped} stopped")
+
+
 def run(args: argparse.Namespace) -> int:
     """Do the action; exit status 0, or 1 when workers are off or a worker fails to start."""
+    if args.all and args.action != "stop":
+        raise ValueError("--all goes with stop only")
     if not _worker.mode():
         print("lipsl worker: off (LIPSL_WORKER=off, or no Unix sockets here)", file=sys.stderr)
         return 1
@@ -84,8 +100,7 @@ def run(args: argparse.Namespace) -> int:
         return 1
     _worker.idle_seconds()
     if args.action == "stop":
-        state = _worker.request("stop", path)
-        print("lipsl worker: stopped" if state else "lipsl worker: none running")
+        _stop(path, args.all)
         return 0
     try:
         state = _start(path) if args.action == "start" else _worker.request("status", path)
