@@ -19,6 +19,7 @@ from scipy.optimize import minimize_scalar
 import lipsl
 from lipsl.model.body import Body, LiftoffState
 from lipsl.model.perturbation import pull_liftoff
+from lipsl.prediction import RESULT_FIELDS
 from lipsl.recovery import region_cost as R
 from lipsl.recovery.finite_foot import case_params, minimize_step, region_table, solve_steps
 from lipsl.swing.forced import forced_swing_cost, solve_pulled_swing
@@ -523,3 +524,44 @@ def test_grid_pieces_of_the_pull_response_and_region_grid_are_bit_for_bit():
         R.region_grid(p, tab, k0, m, out)
         ref = np.array([R.region_cost((k0 + i) * GRID_STEP, p, 0)[0] for i in range(m)])
         np.testing.assert_array_equal(out, ref)
+
+
+def _pull_batch(n, full):
+    """A lateral pull on a CoP rectangle, ``n`` random cases; ``full``: scalars as arrays."""
+    rng = np.random.default_rng(11)
+    f = rng.uniform(-120.0, 120.0, n)
+    kw = dict(pull_force=f, pull_force_y=-0.5 * f, pull_duration=0.4, reaction_time=0.15,
+              swing_y0=-0.2, cop_front=0.1, cop_back=0.05, cop_medial=0.02, cop_lateral=0.04,
+              pelvis_height=rng.uniform(0.8, 1.0, n), max_step_length=0.5)  # fmt: skip
+    return {k: np.full(n, v) if full and np.ndim(v) == 0 else v for k, v in kw.items()}
+
+
+def _same_bits(p, q):
+    for name in (*RESULT_FIELDS, "step_position_y", "cost_x", "cost_y"):
+        a, b = (np.asarray(getattr(r, name), dtype=object).ravel() for r in (p, q))
+        assert all(x == y or x != x and y != y for x, y in zip(a, b, strict=True)), name
+    assert p.extras.keys() == q.extras.keys()
+    for name in p.extras:
+        a, b = (np.asarray(r.extras[name], dtype=object).ravel() for r in (p, q))
+        assert all(x == y or x != x and y != y for x, y in zip(a, b, strict=True)), name
+    assert json.dumps(p.records(), default=str) == json.dumps(q.records(), default=str)
+
+
+def test_pull_batch_does_not_depend_on_the_thread_count_or_the_blocks(monkeypatch):
+    """The batch runs block by block in threads (case array, solve, fields): the same answer
+    bit for bit with one thread or two, with scalar inputs given once or per case, and each
+    case as a batch of one (blocks of 4096 cases; 9000 cases end in a partial block)."""
+    n = 9000
+    monkeypatch.setenv("LIPSL_NUM_THREADS", "1")
+    one = lipsl.predict(**_pull_batch(n, full=False))
+    monkeypatch.setenv("LIPSL_NUM_THREADS", "2")
+    two = lipsl.predict(**_pull_batch(n, full=False))
+    full = lipsl.predict(**_pull_batch(n, full=True))
+    _same_bits(one, two)
+    _same_bits(two, full)
+    assert np.any(~two.step_needed) and np.any(two.step_needed)  # no-step cases among them
+    for i in (0, 4095, 4096, 8999):
+        alone = lipsl.predict(
+            **{k: v[i : i + 1] if np.ndim(v) else v for k, v in _pull_batch(n, False).items()}
+        )
+        _same_bits(two[i : i + 1], alone)

@@ -373,13 +373,13 @@ def _batch(groups, ext, three_d, inputs, family, touchdown, max_steps) -> Predic
             if getattr(legs, k) is not None:
                 named[k] = getattr(legs, k)
     try:
-        arrays = dict(
-            zip(named, np.broadcast_arrays(*map(np.asarray, named.values())), strict=True)
-        )
+        shape = np.broadcast_shapes(*map(np.shape, named.values()))
     except ValueError:
         shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in named.items() if np.ndim(v))
         raise InputError(f"array inputs must have broadcastable shapes (got {shapes})") from None
-    arrays = {k: v.astype(float) for k, v in arrays.items()}
+    # float arrays of the batch's shape; a scalar stays one value (a read-only view)
+    arrays = {k: np.asarray(v).astype(float, copy=False) for k, v in named.items()}
+    arrays = {k: v if v.shape == shape else np.broadcast_to(v, shape) for k, v in arrays.items()}
     # durations beyond omega0 T = THETA_MAX have no finite cost: search up to there at most
     arrays["max_duration"] = np.minimum(arrays["max_duration"], THETA_MAX / body.omega)
     out, extras = solve(arrays, family, touchdown, max_steps, extended=bool(ext))

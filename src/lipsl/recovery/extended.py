@@ -39,7 +39,14 @@ __all__ = ["solve", "solve_extended"]
 
 
 def solve(a: dict[str, np.ndarray], family: str, touchdown: str, max_steps: int, *, extended: bool):
-    """Every case of :func:`lipsl.predict`: ``(fields, extras)``."""
+    """Every case of :func:`lipsl.predict`: ``(fields, extras)``.
+
+    ``a``: the broadcast inputs as float arrays, possibly read-only broadcast views (a scalar
+    input is not copied out to every case). The finite-foot/pull step reads them as they are,
+    block by block; the other solvers get contiguous copies.
+    """
+    if not (extended and max_steps == 1 and "max_torque" not in a):
+        a = {k: v.astype(float) for k, v in a.items()}
     if max_steps > 1 and not extended:  # point feet: the core's one step, then the planner
         out = solve_batch(a, family, touchdown, torque_limited_step)
         return out, point_foot_multi_step(a, out, family, touchdown, max_steps)

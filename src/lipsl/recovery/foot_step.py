@@ -16,11 +16,12 @@ import threading
 
 import numpy as np
 
+from ..model.compiled import run_blocks
 from ..model.perturbation import pull_liftoff, pull_liftoff_hat
 from ..step.capture_cost import capture_table
 from ..step.core import CONSTRAINTS
 from . import finite_foot as F
-from .liftoff_states import LiftoffStates
+from .liftoff_states import KEYS, KEYS_3D, LiftoffStates
 
 __all__ = ["solve_foot", "solve_foot_single"]
 
@@ -30,11 +31,17 @@ _NAMES[:] = [
     for code in range(1 << len(CONSTRAINTS))
 ]
 _COL = {name: i for i, name in enumerate(F.OUT)}
+#: Key prefix of the lift-off columns among a block's extras.
+_LIFT = "liftoff_state."
 
 
 def _get(a, name, default, n):
+    """Input ``name`` of the ``n`` cases of ``a`` (contiguous floats; ``default`` if absent)."""
     v = a.get(name)
-    return np.full(n, default) if v is None else np.ascontiguousarray(v, dtype=float).reshape(-1)
+    if v is None:
+        return np.full(n, default)
+    v = np.ascontiguousarray(v, dtype=float).reshape(-1)
+    return v if v.size == n else np.full(n, v[0])  # one value for all (see _flat)
 
 
 def _liftoff(a, n, w):
@@ -95,21 +102,66 @@ def _cases(a, n, w, lateral, family, touchdown):
 
 
 def solve_foot(a: dict, family: str, touchdown: str):
-    """Every case of the broadcast inputs ``a``: ``(fields, extras)`` of :func:`lipsl.predict`."""
+    """Every case of the broadcast inputs ``a``: ``(fields, extras)`` of :func:`lipsl.predict`.
+
+    The whole pipeline runs block by block in threads (:func:`lipsl.model.compiled.run_blocks`):
+    each block's case array, its compiled solve and its result fields, written into the
+    batch's arrays. Every step is elementwise, so the answer does not depend on the blocks
+    or the thread count, and the numpy work (which releases the GIL) shares the cores with
+    the solver.
+    """
     shape = np.broadcast_shapes(*(np.shape(v) for v in a.values()))
     n = math.prod(shape)
-    z0, g = _get(a, "pelvis_height", 0.0, n), _get(a, "gravity", 0.0, n)
-    w = np.sqrt(g / z0)
     lateral = any(k in a for k in ("y0", "vy0", "swing_y0", "swing_vy0", "pull_force_y"))
     lateral = lateral or any(k in a for k in ("cop_medial", "cop_lateral", "side"))
     lateral = lateral or any(k in a for k in ("min_step_width", "max_step_width"))
+    flat = {k: _flat(v, shape, n) for k, v in a.items()}
+    dst: tuple[dict, dict] = ({}, {})  # the batch's fields and extras
+    lock = threading.Lock()
+    F.region_table()  # built once, before the threads
+
+    def block(start: int, stop: int) -> None:
+        part = {k: v[start:stop] if v.size == n else v for k, v in flat.items()}
+        pieces = _block(part, stop - start, lateral, family, touchdown)
+        with lock:  # the batch's arrays, of the first block's keys and dtypes
+            for d, piece in zip(dst, pieces, strict=True):
+                d.update((k, np.empty(n, dtype=v.dtype)) for k, v in piece.items() if k not in d)
+        for d, piece in zip(dst, pieces, strict=True):
+            for k, v in piece.items():
+                d[k][start:stop] = v
+
+    if n:
+        run_blocks(block, n)
+    else:  # an empty batch: the arrays of no case
+        block(0, 0)
+    fields = {k: v.reshape(shape) for k, v in dst[0].items()}
+    extras = {k: v.reshape(shape) for k, v in dst[1].items() if not k.startswith(_LIFT)}
+    if "pull_force" in a:
+        cols = {k: dst[1][_LIFT + k].reshape(shape) for k in (KEYS_3D if lateral else KEYS)}
+        extras["liftoff_state"] = LiftoffStates(cols)
+    return fields, extras
+
+
+def _flat(v, shape, n):
+    """One input as a 1-d float array: ``n`` cases, or one value for all (a broadcast scalar)."""
+    v = np.asarray(v, dtype=float)
+    if v.size == 0:
+        return np.zeros(0)
+    if v.size == 1 or not any(v.strides):
+        return v[(0,) * v.ndim].reshape(1)
+    if v.shape == shape and v.flags.c_contiguous and v.flags.writeable:
+        return v.reshape(-1)  # the caller's array (compiled code takes writeable arrays)
+    return np.array(np.broadcast_to(v, shape), dtype=float).reshape(-1)
+
+
+def _block(a, n, lateral, family, touchdown):
+    """The ``(fields, extras)`` of the ``n`` cases of ``a`` (1-d arrays, or single values)."""
+    z0, g = _get(a, "pelvis_height", 0.0, n), _get(a, "gravity", 0.0, n)
+    w = np.sqrt(g / z0)
     p, state = _cases(a, n, w, lateral, family, touchdown)
     t_min, t_max = _get(a, "min_duration", 0.0, n), _get(a, "max_duration", 0.0, n)
-    out = F.solve_steps(p, w * t_min, w * t_max).T
-    fields, extras = _fields(out, a, p, w, t_min, t_max, n, lateral, state)
-    return {k: v.reshape(shape) for k, v in fields.items()}, {
-        k: v.reshape(shape) for k, v in extras.items()
-    }
+    out = F.solve_steps(p, w * t_min, w * t_max).T  # one block: solved in this thread
+    return _fields(out, a, p, w, t_min, t_max, n, lateral, state)
 
 
 _LABELS = {  # by the solver's label code; the last entry (None) for the cases without a step
@@ -151,7 +203,7 @@ def _fields(out, a, p, w, t_min, t_max, n, lateral, state):
         if lateral:
             extras.update(_region_extras(out, step, "y"))
     if "pull_force" in a:
-        extras["liftoff_state"] = _liftoff_states(a, n, state, lateral)
+        extras.update(_liftoff_columns(a, n, state, lateral))
     return fields, extras
 
 
@@ -232,15 +284,13 @@ def _reason(status, o, p, t_min, th_min):
     return "no duration lets the foot land in both planes' capture regions within the limits"
 
 
-def _liftoff_states(a, n, state, lateral):
-    """The lift-off states of the batch as columns (each case's dictionary when read)."""
+def _liftoff_columns(a, n, state, lateral):
+    """The lift-off states of the cases as columns (keys ``_LIFT + KEYS``/``KEYS_3D``)."""
     x0, v0, y0, vy0, res = state
     time = _get(a, "pull_onset", 0.0, n) + _get(a, "reaction_time", 0.0, n)
-    if lateral:
-        cols = {"x0": x0, "v0": v0, "y0": y0, "vy0": vy0, "time": time, "pull_residual": res}
-    else:
-        cols = {"x0": x0, "v0": v0, "time": time, "pull_residual": res}
-    return LiftoffStates(cols)
+    cols = {"x0": x0, "v0": v0, "y0": y0, "vy0": vy0, "time": time, "pull_residual": res}
+    keys = KEYS_3D if lateral else KEYS
+    return {_LIFT + k: np.broadcast_to(cols[k], (n,)) for k in keys}
 
 
 def _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown):
