@@ -406,16 +406,17 @@ def test_a_worker_without_its_sockets_key_does_not_serve(env):
     assert not os.path.exists(wrong)
 
 
-def test_a_new_worker_stops_the_older_ones_of_its_package(env):
-    """Another key for the same package (here another environment): the old worker stops."""
+def test_workers_of_two_environments_live_side_by_side(env):
+    """Another setting (here an environment variable) gets its own worker; the first stays
+    (a new worker stops only the older ones of its package *and* setting, i.e. older code)."""
     first = started(env)
     other = {**env, "LIPSL_TEST_KEY": "1"}
     second = started(other)
-    assert second["pid"] != first["pid"]
-    deadline = time.monotonic() + 10
-    while status(env)["running"] and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not status(env)["running"]
+    assert second["pid"] != first["pid"] and second["setting"] != first["setting"]
+    assert status(env)["pid"] == first["pid"]
+    assert lipsl(["predict", "--v0", "0.4"], env).returncode == 0
+    assert lipsl(["predict", "--v0", "0.4"], other).returncode == 0
+    assert status(env)["commands_served"] == status(other)["commands_served"] == 1
 
 
 def test_a_relative_socket_directory(env, tmp_path):
@@ -454,9 +455,75 @@ def test_a_command_runs_only_after_its_caller_says_go(env, tmp_path):
         relay.restore()  # this test process's own signal handlers again
     with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
         s.connect(state["socket"])
-        _worker.send(s, message, [0, 1, 2])
+        _worker.send(s, message)
+        assert _worker.receive_exact(s, 1) == _handover.ACK
+        socket.send_fds(s, [_handover.FDS], [0, 1, 2])
         pid = _handover.PID.unpack(_worker.receive_exact(s, _handover.PID.size))[0]
         assert pid > 0
     assert _running(env, 0, 10.0)
     assert not target.exists()
-    assert status(env)["commands_served"] == 1  # forked, then declined to run
+    assert status(env)["commands_served"] == 0  # forked, then never ran
+
+
+def _child_of(worker_pid: int) -> int:
+    """The one child of the worker process (Linux ``/proc``)."""
+    tasks = Path(f"/proc/{worker_pid}/task")
+    kids = [int(k) for t in tasks.iterdir() for k in (t / "children").read_text().split()]
+    assert len(kids) == 1, kids
+    return kids[0]
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc")
+def test_a_stopped_child_dies_with_its_caller(env):
+    """Ctrl-Z, then SIGKILL to the caller: the worker kills the stopped child (no hang)."""
+    state = started(env)
+    proc = subprocess.Popen([*LIPSL, *LONG_SWEEP], env=env, stdout=subprocess.DEVNULL)
+    assert _running(env, 1)
+    proc.send_signal(signal.SIGTSTP)
+    time.sleep(0.5)
+    child = _child_of(state["pid"])
+    assert Path(f"/proc/{child}/stat").read_text().split(")")[1].split()[0] == "T"
+    proc.kill()
+    proc.wait(timeout=10)
+    assert _running(env, 0, 10.0)
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc")
+def test_a_child_killed_by_a_signal_ends_its_caller_alike(env):
+    """The child dies of SIGKILL (e.g. the OOM killer): the caller dies of SIGKILL too."""
+    state = started(env)
+    proc = subprocess.Popen([*LIPSL, *LONG_SWEEP], env=env, stdout=subprocess.DEVNULL)
+    assert _running(env, 1)
+    os.kill(_child_of(state["pid"]), signal.SIGKILL)
+    assert proc.wait(timeout=10) == -signal.SIGKILL
+
+
+def test_worker_start_while_another_warms_up(env):
+    """``lipsl worker start`` right after a first call started one: it waits for that one."""
+    assert lipsl(["predict", "--v0", "0.4"], env).returncode == 0  # starts one, warming up
+    state = started(env)
+    assert state["running"]
+
+
+def test_a_huge_request_does_not_kill_the_worker(env):
+    """A length prefix of 2**62 bytes: refused, the worker serves on."""
+    state = started(env)
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+        s.connect(state["socket"])
+        s.sendall(_worker.HEADER.pack(1 << 62))
+        s.shutdown(socket.SHUT_WR)
+        s.recv(1)
+    assert status(env)["pid"] == state["pid"]
+
+
+def test_a_failed_flush_is_status_120_whatever_the_command_returned(env):
+    """``lipsl > /dev/full`` (help, status 2, then a failed flush): 120, as an own process."""
+    started(env)
+    quiet = {k: v for k, v in env.items() if k != "PYTHONUNBUFFERED"}
+    own = {**quiet, "LIPSL_WORKER": "off"}
+    with open("/dev/full", "w") as full:
+        alone = subprocess.run(LIPSL, env=own, stdout=full, stderr=subprocess.PIPE)
+        via = subprocess.run(LIPSL, env=quiet, stdout=full, stderr=subprocess.PIPE)
+        via = subprocess.run(LIPSL, env=quiet, stdout=full, stderr=subprocess.PIPE)  # warm
+    assert alone.returncode == via.returncode == 120
+    assert via.stderr.splitlines()[-1] == alone.stderr.splitlines()[-1]

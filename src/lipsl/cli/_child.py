@@ -31,6 +31,8 @@ __all__ = ["run_child"]
 
 #: Exit status of a Python process whose standard output failed at its final flush.
 FLUSH_FAILED = 120
+#: The child's own exit status (seen by the worker only): it ran the command, or it did not.
+RAN, DECLINED = 0, 3
 
 
 def _signals(ignored: list[int]) -> None:
@@ -66,6 +68,7 @@ def _streams(specs: list[dict]) -> None:
         else:
             buffered = io.BufferedReader(raw) if fd == 0 else io.BufferedWriter(raw)
         stream = io.TextIOWrapper(buffered, encoding=spec["encoding"], errors=spec["errors"],
+                                  newline="\n",
                                   line_buffering=spec["line_buffering"],
                                   write_through=spec["write_through"])  # fmt: skip
         setattr(sys, name, stream)
@@ -105,18 +108,18 @@ def _watch(conn: socket.socket) -> None:
 
 
 def _flush(status: int) -> int:
-    """Flush as an interpreter does at exit: a failed stdout is reported, status 120."""
+    """Flush as an interpreter does at exit: a failed stdout is reported; then status 120."""
     try:
         sys.stdout.flush()
     except OSError as exc:
         shown = f"<_io.TextIOWrapper name='<stdout>' mode='w' encoding='{sys.stdout.encoding}'>"
         print(f"Exception ignored in: {shown}", file=sys.stderr)
         print(f"{type(exc).__name__}: {exc}", file=sys.stderr)
-        status = FLUSH_FAILED if status == 0 else status
+        status = FLUSH_FAILED  # whatever the command returned, as CPython's exit does
     try:
         sys.stderr.flush()
     except OSError:
-        pass
+        status = FLUSH_FAILED
     return status
 
 
@@ -138,6 +141,7 @@ def _run(argv: list[str]) -> int:
 
 def run_child(conn: socket.socket, message: dict, fds: list[int]) -> None:
     """In the forked child: decline, or run the caller's command and send its status."""
+    ran = False
     try:
         try:
             _become(message, fds)
@@ -149,9 +153,10 @@ def run_child(conn: socket.socket, message: dict, fds: list[int]) -> None:
             return
         conn.settimeout(None)
         _watch(conn)
+        ran = True
         status = _run(list(message["argv"]))
         conn.sendall(STATUS.pack(status))
     except OSError:
         pass
     finally:
-        os._exit(0)  # the caller has the status; the child never returns into the worker
+        os._exit(RAN if ran else DECLINED)  # the child never returns into the worker's loop

@@ -2,13 +2,15 @@
 
 The exchange, on one connection to the worker's socket:
 
-1. the caller sends its command and state, with its descriptors 0, 1 and 2 attached;
-2. the worker forks; the child takes the state over (or declines by closing) and sends its
+1. the caller sends its command and state; the worker acknowledges it;
+2. the caller sends its descriptors 0, 1 and 2 (only now: a stalled worker never holds them);
+3. the worker forks; the child takes the state over (or declines by closing) and sends its
    pid;
-3. the caller answers ``go``; only then does the child run the command (a caller that gave
+4. the caller answers ``go``; only then does the child run the command (a caller that gave
    up waiting never answers, so a command never runs twice);
-4. the child sends the exit status. Signals to the caller meanwhile go to the child; a
-   closed connection tells the child that its caller died (it then kills itself).
+5. the child sends the exit status; a child that dies of a signal, the worker sends its
+   negative. Signals to the caller meanwhile go to the child; a caller that dies takes its
+   child with it (the child watches the connection, the worker the caller's pid).
 
 Standard library only: a hand-over never imports numpy or numba.
 """
@@ -19,6 +21,7 @@ import io
 import os
 import resource
 import signal
+import socket
 import struct
 import sys
 
@@ -42,8 +45,14 @@ FORWARDED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signa
 #: Job control: Ctrl-Z stops the child, then the caller; SIGCONT resumes the child too.
 JOB_CONTROL = (signal.SIGTSTP, signal.SIGCONT)
 PID = struct.Struct("!q")
-STATUS = struct.Struct("!i")
+STATUS = struct.Struct("!i")  # >= 0: exit status; < 0: died of the signal -status
+ACK = b"a"
+FDS = b"f"
 GO = b"g"
+
+
+class _Abort(Exception):
+    """A signal that ends an own process arrived before the child ran: give up the hand-over."""
 
 
 class _Relay:
@@ -51,6 +60,7 @@ class _Relay:
 
     def __init__(self) -> None:
         self.pid: int | None = None
+        self.waiting = False  # in the hand-over's wait: a held ending signal aborts it
         self.pending: list[int] = []
         self.forwarded: list[int] = []
         self.ignored: list[int] = []
@@ -64,10 +74,12 @@ class _Relay:
             signal.signal(sig, self._on_signal)
 
     def _on_signal(self, signum: int, frame) -> None:
-        if self.pid is None:
-            self.pending.append(signum)
-        else:
+        if self.pid is not None:
             self._pass(signum)
+            return
+        self.pending.append(signum)
+        if self.waiting and signum not in JOB_CONTROL:
+            raise _Abort(signum)  # out of the wait for the worker, at once
 
     def _kill(self, signum: int) -> None:
         try:
@@ -125,26 +137,33 @@ def _state(argv: list[str], relay: _Relay) -> dict:
 
 def _hand_over(path: str, argv: list[str], relay: _Relay):
     """The exit status, ``("signal", s)`` when the child died of ``s``, or None (not taken)."""
-    conn = connect(path, HANDOVER_TIMEOUT)
-    if conn is None:
-        return None
-    with conn:
-        try:
-            send(conn, _state(argv, relay), [0, 1, 2])
+    try:
+        relay.waiting = True
+        conn = connect(path, HANDOVER_TIMEOUT)
+        if conn is None:
+            return None
+        with conn:
+            send(conn, _state(argv, relay))
+            if receive_exact(conn, len(ACK)) != ACK:
+                return None
+            socket.send_fds(conn, [FDS], [0, 1, 2])
             data = receive_exact(conn, PID.size)
-            if len(data) < PID.size or relay.ending() is not None:
-                return None  # declined, or told to end before it ran: the child never runs
+            if len(data) < PID.size:
+                return None  # declined: the child never runs
             conn.sendall(GO)
             conn.settimeout(None)
-        except (OSError, ValueError):  # TimeoutError is an OSError
-            return None
-        relay.start(PID.unpack(data)[0])
-        try:
-            data = receive_exact(conn, STATUS.size)
-        except OSError:
-            data = b""
+            relay.start(PID.unpack(data)[0])
+            try:
+                data = receive_exact(conn, STATUS.size)
+            except OSError:
+                data = b""
+    except (OSError, ValueError, _Abort):  # TimeoutError is an OSError
+        return None  # not handed over (delegate ends this process if a signal said so)
+    finally:
+        relay.waiting = False
     if len(data) == STATUS.size:
-        return STATUS.unpack(data)[0]
+        status = STATUS.unpack(data)[0]
+        return ("signal", -status) if status < 0 else status
     if relay.forwarded:
         return ("signal", relay.forwarded[-1])
     print("lipsl: error: the worker's process for this command ended without an exit status",
@@ -157,7 +176,8 @@ def _end_by(signum: int) -> int:
     if signum == signal.SIGINT and signal.getsignal(signum) == signal.default_int_handler:
         print("lipsl: interrupted", file=sys.stderr)  # as lipsl.cli._app.main on Ctrl-C
         return 130
-    signal.signal(signum, signal.SIG_DFL)
+    if signum not in (signal.SIGKILL, signal.SIGSTOP):  # these two have no handler to reset
+        signal.signal(signum, signal.SIG_DFL)
     os.kill(os.getpid(), signum)
     return 128 + signum
 
@@ -190,10 +210,14 @@ def delegate(argv: list[str]) -> int | None:
     relay = _Relay()
     try:
         status = _hand_over(path, argv, relay)
+    except _Abort:  # a signal in the few instructions around the hand-over's own handler
+        status = None
     finally:
         relay.restore()
     if isinstance(status, tuple):
         return _end_by(status[1])
     if status is None and relay.ending() is not None:
         return _end_by(relay.ending())
+    if status is None and signal.SIGTSTP in relay.pending:
+        os.kill(os.getpid(), signal.SIGTSTP)  # Ctrl-Z during a hand-over that did not happen
     return status

@@ -4,15 +4,17 @@ The parent loads the command line and lipsl, runs one sagittal and one 3D predic
 loads the compiled core from numba's disk cache), checks that it has its socket's key and
 then only accepts connections, forks and reaps: it never runs a command itself, so that no
 command's state (module globals, matplotlib figures, warning registries, random state)
-reaches the next one. The children are :func:`lipsl.cli._child.run_child`.
+reaches the next one. The children are :func:`lipsl.cli._child.run_child`. The parent keeps
+each child's connection: it kills a child whose caller has died (even a stopped one) and
+tells the caller when its child died of a signal.
 """
 
 from __future__ import annotations
 
 import glob
-import json
 import os
 import select
+import signal
 import socket
 import struct
 import sys
@@ -20,22 +22,24 @@ import time
 
 from ..predict import predict
 from . import _app
-from ._child import run_child
+from ._child import RAN, run_child
+from ._handover import ACK, FDS, STATUS
 from ._worker import (
-    HEADER,
+    REFUSED,
     _package,
     idle_seconds,
     key,
     peer_is_us,
-    receive_exact,
+    receive,
     request,
     send,
+    setting,
 )
 
 __all__ = ["serve", "warm_up"]
 
-#: Seconds between two checks for finished children and for the idle time.
-TICK = 1.0
+#: Seconds between two checks for finished children, dead callers and the idle time.
+TICK = 0.5
 #: Seconds a connection may take to send its request (a silent one must not stall others).
 REQUEST_TIMEOUT = 2.0
 
@@ -47,33 +51,40 @@ def warm_up() -> None:
     predict(0.4, vy0=-0.1, swing_y0=-0.2)
 
 
-def _receive(conn: socket.socket) -> tuple[dict, list[int]]:
-    """The request on ``conn`` (as :func:`lipsl.cli._worker.send` sent it) and its descriptors.
-
-    The descriptors are closed here when the request is bad (``ValueError``/``OSError``).
-    """
-    conn.settimeout(REQUEST_TIMEOUT)
-    head, fds, _, _ = socket.recv_fds(conn, HEADER.size, 3)
+def _caller(conn: socket.socket):
+    """A handle on the caller's process: a pidfd (Linux), else its pid; None if unknown."""
+    if not hasattr(socket, "SO_PEERCRED"):
+        return None
+    creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
+    pid = struct.unpack("3i", creds)[0]
     try:
-        head += receive_exact(conn, HEADER.size - len(head))
-        body = receive_exact(conn, HEADER.unpack(head)[0])
-        message = json.loads(body)
-        if not isinstance(message, dict):
-            raise ValueError("not a JSON object")
-    except BaseException:
-        for fd in fds:
-            os.close(fd)
-        raise
-    return message, fds
+        return ("fd", os.pidfd_open(pid)) if hasattr(os, "pidfd_open") else ("pid", pid)
+    except OSError:
+        return ("pid", pid)
+
+
+def _caller_gone(caller) -> bool:
+    if caller is None:
+        return False
+    kind, handle = caller
+    if kind == "fd":
+        return bool(select.select([handle], [], [], 0)[0])
+    try:
+        os.kill(handle, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        return False
+    return False
 
 
 class Worker:
-    """The serving loop's state: socket, lock, children, counters."""
+    """The serving loop's state: socket, lock, children (pid: connection, caller), counters."""
 
     def __init__(self, path: str, lock) -> None:
         self.path, self.lock = path, lock
         self.idle = idle_seconds()
-        self.children: set[int] = set()
+        self.children: dict[int, tuple[socket.socket, object]] = {}
         self.started = self.last = time.monotonic()
         self.served = 0
         self.listener: socket.socket | None = None
@@ -81,28 +92,43 @@ class Worker:
     def state(self, stopping: bool) -> dict:
         """The answer to ``status`` and ``stop``."""
         return {"pid": os.getpid(), "socket": self.path, "package": _package(),
-                "idle_timeout": self.idle, "uptime": time.monotonic() - self.started,
-                "commands_served": self.served, "commands_running": len(self.children),
-                "stopping": stopping}  # fmt: skip
+                "setting": setting(), "idle_timeout": self.idle,
+                "uptime": time.monotonic() - self.started, "commands_served": self.served,
+                "commands_running": len(self.children), "stopping": stopping}  # fmt: skip
+
+    def _forget(self, pid: int) -> None:
+        conn, caller = self.children.pop(pid)
+        conn.close()
+        if caller is not None and caller[0] == "fd":
+            os.close(caller[1])
+        self.last = time.monotonic()  # the idle time counts from the last command's end
 
     def reap(self) -> None:
-        """Collect finished children; the idle time counts from the last one's end."""
-        for pid in list(self.children):
-            done, _ = os.waitpid(pid, os.WNOHANG)
-            if done:
-                self.children.discard(pid)
-                self.last = time.monotonic()
+        """Collect finished children; kill those whose caller has died."""
+        for pid, (conn, caller) in list(self.children.items()):
+            done, wait_status = os.waitpid(pid, os.WNOHANG)
+            if not done:
+                if _caller_gone(caller):
+                    os.kill(pid, signal.SIGKILL)  # also a stopped child (Ctrl-Z, then kill -9)
+                continue
+            code = os.waitstatus_to_exitcode(wait_status)
+            if code < 0:  # died of a signal: its caller dies of the same
+                try:
+                    conn.sendall(STATUS.pack(code))
+                except OSError:
+                    pass
+            self.served += code == RAN or code < 0  # it ran (a declined child exits 3)
+            self._forget(pid)
 
-    def handle(self, conn: socket.socket) -> bool:
-        """Answer one connection; False when told to stop."""
-        message, fds = _receive(conn)
-        kind = message.get("kind")
-        if kind != "run":
+    def run(self, conn: socket.socket, message: dict) -> None:
+        """Acknowledge, take the caller's descriptors, fork the child."""
+        conn.sendall(ACK)
+        data, fds, _, _ = socket.recv_fds(conn, len(FDS), 3)
+        if data != FDS or len(fds) != 3:
             for fd in fds:
                 os.close(fd)
-            if kind in ("status", "stop"):
-                send(conn, self.state(kind == "stop"))
-            return kind != "stop"
+            raise ValueError("no descriptors")
+        caller = _caller(conn)
         try:
             pid = os.fork()
         except OSError:
@@ -110,13 +136,29 @@ class Worker:
         if pid == 0:
             self.listener.close()
             self.lock.close()
+            for other, handle in self.children.values():  # the other callers' connections
+                other.close()
+                if handle is not None and handle[0] == "fd":
+                    os.close(handle[1])
+            if caller is not None and caller[0] == "fd":
+                os.close(caller[1])
             run_child(conn, message, fds)  # never returns
         for fd in fds:
             os.close(fd)
-        if pid > 0:
-            self.children.add(pid)
-            self.served += 1
-        return True
+        if pid < 0:
+            raise OSError("fork failed")
+        self.children[pid] = (conn.dup(), caller)
+
+    def handle(self, conn: socket.socket) -> bool:
+        """Answer one connection; False when told to stop."""
+        message = receive(conn, time.monotonic() + REQUEST_TIMEOUT)
+        kind = message.get("kind")
+        if kind == "run":
+            self.run(conn, message)
+        elif kind in ("status", "stop"):
+            self.reap()  # the counts as of now
+            send(conn, self.state(kind == "stop"))
+        return kind != "stop"
 
     def loop(self) -> None:
         """Accept, fork and reap until idle or stopped."""
@@ -134,16 +176,16 @@ class Worker:
                     continue
                 try:
                     running = self.handle(conn)
-                except (OSError, ValueError, struct.error):
-                    continue  # a caller that went away or spoke nonsense; the worker goes on
+                except Exception:  # noqa: BLE001 (a caller that went away or spoke nonsense)
+                    continue
 
 
 def _stop_older(path: str) -> None:
-    """Stop the other workers of this package (older keys: the source has changed since)."""
+    """Stop the other workers of this package and setting (the files have changed since)."""
     for other in glob.glob(os.path.join(os.path.dirname(path), "worker-*.sock")):
         if other != path:
             state = request("status", other, 0.5)
-            if state is not None and state.get("package") == _package():
+            if state and state.get("package") == _package() and state.get("setting") == setting():
                 request("stop", other, 0.5)
 
 
@@ -151,12 +193,15 @@ def serve(path: str, lock) -> int:
     """Warm up, listen on ``path`` and serve until idle (see :mod:`lipsl.cli._worker`).
 
     Exit status 1, without serving, when this process's key is not the socket's (it imported
-    another lipsl or sees another environment than the call that started it).
+    another lipsl or sees another setting than the call that started it); it then leaves
+    ``path + ".refused"`` so that no call starts a worker for that key again.
     """
     worker = Worker(path, lock)
     warm_up()
     if os.path.basename(path) != f"worker-{key()}.sock":
         print(f"lipsl worker: this process's key is not the one of {path}", file=sys.stderr)
+        with open(path + REFUSED, "w"):
+            pass
         return 1
     _stop_older(path)
     if os.path.exists(path):

@@ -44,9 +44,11 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import resource
 import socket
 import struct
 import sys
+import time
 
 __all__ = [
     "connect",
@@ -58,6 +60,7 @@ __all__ = [
     "receive_exact",
     "request",
     "send",
+    "setting",
     "socket_path",
     "spawn",
     "take_lock",
@@ -74,9 +77,18 @@ OWN_PROCESS = frozenset({"explore", "worker"})
 HANDOVER_TIMEOUT = 5.0
 #: Longest socket path [bytes] (the system limit is 104 on macOS, 108 on Linux).
 MAX_SOCKET_PATH = 100
+#: Suffix of the file a worker leaves when it cannot have its socket's key (none is started
+#: for that key again).
+REFUSED = ".refused"
+#: Largest request [bytes] a worker reads (the environment is most of it).
+MAX_REQUEST = 64 << 20
 HEADER = struct.Struct("!Q")  # length of the JSON message that follows
 _OFF = frozenset({"off", "0", "no", "false"})
 _ON = frozenset({"", "auto", "on", "1", "yes", "true"})
+
+
+#: The resource limits a process has (``resource.RLIMIT_*``), by name.
+LIMITS = tuple(n for n in sorted(dir(resource)) if n.startswith("RLIMIT_"))
 
 
 def mode() -> bool:
@@ -135,21 +147,39 @@ def _package() -> str:
     return os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def key() -> str:
-    """Digest of what a worker must share with its callers (see the module docstring)."""
+def setting() -> str:
+    """Digest of the interpreter, its flags, import path, environment and process limits.
+
+    The part of :func:`key` that does not change when lipsl's files do: a new worker stops
+    only the older workers of its package with the same setting.
+    """
     h = hashlib.sha256()
     names = [k for k in dir(sys.flags) if not k.startswith(("_", "n_"))]
     skip = {"count", "index", "safe_path"}  # the worker runs with -P and sets its path itself
     flags = {k: getattr(sys.flags, k) for k in names if k not in skip}
     opts = (sorted(flags.items()), sys.warnoptions, sorted(getattr(sys, "_xoptions", {}).items()))
-    for part in (str(PROTOCOL), sys.executable, sys.version, repr(opts), json.dumps(sys.path)):
+    limits = [resource.getrlimit(getattr(resource, n)) for n in LIMITS]
+    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
+    process = (os.getpriority(os.PRIO_PROCESS, 0), limits, cpus)
+    for part in (str(PROTOCOL), sys.executable, sys.version, repr(opts), json.dumps(sys.path),
+                 repr(process), _package()):  # fmt: skip
         h.update(part.encode() + b"\0")
-    for entry in sys.path:  # an install or upgrade of a dependency changes these directories
-        if entry.endswith("-packages") and os.path.isdir(entry):
-            h.update(f"{entry}:{os.stat(entry).st_mtime_ns}\0".encode())
     for name in sorted(k for k in os.environ if k.startswith(KEYED_ENV)):
         if not name.startswith("LIPSL_WORKER"):
             h.update(f"{name}={os.environ[name]}\0".encode())
+    return h.hexdigest()[:20]
+
+
+def key() -> str:
+    """Digest of what a worker must share with its callers: :func:`setting` and the files.
+
+    The files: every file of the package (path, size, modification time) and the
+    site-packages directories (modification times: an install or upgrade changes them).
+    """
+    h = hashlib.sha256(setting().encode())
+    for entry in sys.path:
+        if entry.endswith("-packages") and os.path.isdir(entry):
+            h.update(f"{entry}:{os.stat(entry).st_mtime_ns}\0".encode())
     package = _package()
     for root, dirs, files in os.walk(package):
         dirs[:] = sorted(d for d in dirs if d != "__pycache__")
@@ -205,11 +235,20 @@ def connect(path: str, timeout: float) -> socket.socket | None:
     return None
 
 
-def receive_exact(conn: socket.socket, n: int) -> bytes:
-    """``n`` bytes from ``conn``, or fewer if it closes first."""
+def receive_exact(conn: socket.socket, n: int, deadline: float | None = None) -> bytes:
+    """``n`` bytes from ``conn``, or fewer if it closes first.
+
+    ``deadline`` (``time.monotonic()`` [s]): ``TimeoutError`` when the bytes have not all
+    arrived by then, however they trickle in.
+    """
     data = b""
     while len(data) < n:
-        chunk = conn.recv(n - len(data))
+        if deadline is not None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                raise TimeoutError("the request took too long")
+            conn.settimeout(left)
+        chunk = conn.recv(min(n - len(data), 1 << 20))
         if not chunk:
             break
         data += chunk
@@ -223,10 +262,15 @@ def send(conn: socket.socket, message: dict, fds: list[int] = ()) -> None:
     conn.sendall(body)
 
 
-def receive(conn: socket.socket) -> dict:
-    """The JSON object :func:`send` sent (``ValueError`` if it is not one)."""
-    head = receive_exact(conn, HEADER.size)
-    message = json.loads(receive_exact(conn, HEADER.unpack(head)[0]))
+def receive(conn: socket.socket, deadline: float | None = None) -> dict:
+    """The JSON object :func:`send` sent (``ValueError`` if it is not one).
+
+    ``deadline``: as :func:`receive_exact`.
+    """
+    n = HEADER.unpack(receive_exact(conn, HEADER.size, deadline))[0]
+    if n > MAX_REQUEST:
+        raise ValueError("message too long")
+    message = json.loads(receive_exact(conn, n, deadline))
     if not isinstance(message, dict):
         raise ValueError("not a JSON object")
     return message
@@ -260,7 +304,11 @@ def launch(path: str, stderr=None):
         "from lipsl.cli._worker_process import main; sys.exit(main(sys.argv[1]))"
     )
     flags = subprocess._args_from_interpreter_flags()  # as multiprocessing passes them on
-    log = open(path + ".log", "w") if stderr is None else None  # noqa: SIM115
+    for name, value in getattr(sys, "_xoptions", {}).items():  # and the -X it leaves out
+        option = name if value is True else f"{name}={value}"
+        if option not in flags:
+            flags += ["-X", option]
+    log = open(path + ".log", "a") if stderr is None else None  # noqa: SIM115
     try:
         return subprocess.Popen(
             [sys.executable, *flags, "-P", "-c", code, path, json.dumps(sys.path)],
@@ -281,7 +329,9 @@ def spawn(argv: list[str]) -> None:
     if not mode() or command_of(argv) in OWN_PROCESS:
         return
     path = socket_path()
-    if path is None or os.path.exists(path) and request("status", path, 1.0) is not None:
+    if path is None or os.path.exists(path + REFUSED):
+        return  # no directory, or a worker found it cannot have this key (see _serve.serve)
+    if os.path.exists(path) and request("status", path, 1.0) is not None:
         return
     launch(path)
 

@@ -67,7 +67,7 @@ def _start(path: str) -> dict:
         state = _worker.request("status", path, 1.0)
         if state is not None:
             return state
-        if worker.poll() is not None and _worker.request("status", path, 1.0) is None:
+        if worker.poll() not in (None, 0):  # 0: another worker held the lock; it answers soon
             with open(path + ".log", errors="replace") as f:
                 lines = f.read().strip().splitlines()
             last = lines[-1] if lines else f"exit status {worker.returncode}"
