@@ -40,9 +40,28 @@ def env():
     out = {**os.environ, "LIPSL_WORKER": "auto", "LIPSL_WORKER_DIR": os.path.join(base, "w")}
     out["LIPSL_WORKER_IDLE"] = "120"
     yield out
-    for sock in Path(out["LIPSL_WORKER_DIR"]).glob("*.sock"):
-        _worker.request("stop", str(sock))
+    _stop_every_worker(Path(base) / "w")
     shutil.rmtree(base, ignore_errors=True)
+
+
+def _stop_every_worker(directory: Path, timeout: float = 60.0) -> None:
+    """Stop the workers of ``directory``, also those still warming up (holding a lock)."""
+    import fcntl
+
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for sock in directory.glob("*.sock"):
+            _worker.request("stop", str(sock), 1.0)
+        busy = False
+        for lock in directory.glob("*.lock"):
+            with open(lock, "w") as f:
+                try:
+                    fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except BlockingIOError:
+                    busy = True  # a worker runs or warms up: its socket comes, then stop it
+        if not busy:
+            return
+        time.sleep(0.2)
 
 
 def lipsl(args, env, cwd=None, **kw) -> subprocess.CompletedProcess:
@@ -422,12 +441,15 @@ def test_workers_of_two_environments_live_side_by_side(env):
 def test_a_relative_socket_directory(env, tmp_path):
     """``LIPSL_WORKER_DIR`` relative to the caller's directory: made absolute, served."""
     env["LIPSL_WORKER_DIR"] = "w"
-    out = lipsl(["worker", "start", "--json"], env, cwd=tmp_path, timeout=120)
-    assert out.returncode == 0, out.stderr
-    state = json.loads(out.stdout)
-    assert state["socket"].startswith(str(tmp_path / "w"))
-    assert lipsl(["predict", "--v0", "0.4"], env, cwd=tmp_path).returncode == 0
-    assert lipsl(["worker", "stop"], env, cwd=tmp_path).returncode == 0
+    try:
+        out = lipsl(["worker", "start", "--json"], env, cwd=tmp_path, timeout=120)
+        assert out.returncode == 0, out.stderr
+        state = json.loads(out.stdout)
+        assert state["socket"].startswith(str(tmp_path / "w"))
+        assert lipsl(["predict", "--v0", "0.4"], env, cwd=tmp_path).returncode == 0
+        assert lipsl(["worker", "stop"], env, cwd=tmp_path).returncode == 0
+    finally:
+        _stop_every_worker(tmp_path / "w")
 
 
 def test_the_layers_are_attributes_of_the_package():
@@ -475,13 +497,17 @@ def _child_of(worker_pid: int) -> int:
 
 @pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc")
 def test_a_stopped_child_dies_with_its_caller(env):
-    """Ctrl-Z, then SIGKILL to the caller: the worker kills the stopped child (no hang)."""
+    """A stopped child (as after Ctrl-Z), then SIGKILL to the caller: the worker kills it.
+
+    The child is stopped directly: a SIGTSTP to the caller stops nothing when the test runs in
+    an orphaned process group (as in CI), for an own process as for a handed-over one.
+    """
     state = started(env)
     proc = subprocess.Popen([*LIPSL, *LONG_SWEEP], env=env, stdout=subprocess.DEVNULL)
     assert _running(env, 1)
-    proc.send_signal(signal.SIGTSTP)
-    time.sleep(0.5)
     child = _child_of(state["pid"])
+    os.kill(child, signal.SIGSTOP)
+    time.sleep(0.3)
     assert Path(f"/proc/{child}/stat").read_text().split(")")[1].split()[0] == "T"
     proc.kill()
     proc.wait(timeout=10)
@@ -520,10 +546,11 @@ def test_a_failed_flush_is_status_120_whatever_the_command_returned(env):
     """``lipsl > /dev/full`` (help, status 2, then a failed flush): 120, as an own process."""
     started(env)
     quiet = {k: v for k, v in env.items() if k != "PYTHONUNBUFFERED"}
+    started(quiet)  # the worker of this setting (unbuffered output is part of the key)
     own = {**quiet, "LIPSL_WORKER": "off"}
     with open("/dev/full", "w") as full:
         alone = subprocess.run(LIPSL, env=own, stdout=full, stderr=subprocess.PIPE)
         via = subprocess.run(LIPSL, env=quiet, stdout=full, stderr=subprocess.PIPE)
-        via = subprocess.run(LIPSL, env=quiet, stdout=full, stderr=subprocess.PIPE)  # warm
     assert alone.returncode == via.returncode == 120
     assert via.stderr.splitlines()[-1] == alone.stderr.splitlines()[-1]
+    assert status(quiet)["commands_served"] == 1
