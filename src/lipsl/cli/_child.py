@@ -24,8 +24,8 @@ import traceback
 import numpy as np
 
 from . import _app
-from ._handover import FORWARDED, GO, JOB_CONTROL, PID, STATUS
-from ._worker import HANDOVER_TIMEOUT, receive_exact
+from ._handover import FORWARDED, JOB_CONTROL
+from ._worker import GO, HANDOVER_TIMEOUT, PID, STATUS, receive_exact
 
 __all__ = ["run_child"]
 

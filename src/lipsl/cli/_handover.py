@@ -22,12 +22,16 @@ import os
 import resource
 import signal
 import socket
-import struct
 import sys
 
 from ._worker import (
+    ACK,
+    FDS,
+    GO,
     HANDOVER_TIMEOUT,
     OWN_PROCESS,
+    PID,
+    STATUS,
     command_of,
     connect,
     idle_seconds,
@@ -44,11 +48,6 @@ FORWARDED = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signa
              signal.SIGUSR2)  # fmt: skip
 #: Job control: Ctrl-Z stops the child, then the caller; SIGCONT resumes the child too.
 JOB_CONTROL = (signal.SIGTSTP, signal.SIGCONT)
-PID = struct.Struct("!q")
-STATUS = struct.Struct("!i")  # >= 0: exit status; < 0: died of the signal -status
-ACK = b"a"
-FDS = b"f"
-GO = b"g"
 
 
 class _Abort(Exception):

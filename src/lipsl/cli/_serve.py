@@ -11,29 +11,31 @@ tells the caller when its child died of a signal.
 
 from __future__ import annotations
 
-import glob
 import os
 import select
 import signal
 import socket
-import struct
 import sys
 import time
 
 from ..predict import predict
 from . import _app
 from ._child import RAN, run_child
-from ._handover import ACK, FDS, STATUS
 from ._worker import (
+    ACK,
+    FDS,
     REFUSED,
+    STATUS,
     _package,
     idle_seconds,
     key,
+    peer_credentials,
     peer_is_us,
     receive,
     request,
     send,
     setting,
+    worker_sockets,
 )
 
 __all__ = ["serve", "warm_up"]
@@ -53,14 +55,13 @@ def warm_up() -> None:
 
 def _caller(conn: socket.socket):
     """A handle on the caller's process: a pidfd (Linux), else its pid; None if unknown."""
-    if not hasattr(socket, "SO_PEERCRED"):
+    creds = peer_credentials(conn)
+    if creds is None:
         return None
-    creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
-    pid = struct.unpack("3i", creds)[0]
     try:
-        return ("fd", os.pidfd_open(pid)) if hasattr(os, "pidfd_open") else ("pid", pid)
+        return ("fd", os.pidfd_open(creds[0])) if hasattr(os, "pidfd_open") else ("pid", creds[0])
     except OSError:
-        return ("pid", pid)
+        return ("pid", creds[0])
 
 
 def _caller_gone(caller) -> bool:
@@ -117,7 +118,7 @@ class Worker:
                     conn.sendall(STATUS.pack(code))
                 except OSError:
                     pass
-            self.served += code == RAN or code < 0  # it ran (a declined child exits 3)
+            self.served += code == RAN or code < 0  # it ran (a declined child exits DECLINED)
             self._forget(pid)
 
     def run(self, conn: socket.socket, message: dict) -> None:
@@ -182,7 +183,7 @@ class Worker:
 
 def _stop_older(path: str) -> None:
     """Stop the other workers of this package and setting (the files have changed since)."""
-    for other in glob.glob(os.path.join(os.path.dirname(path), "worker-*.sock")):
+    for other in worker_sockets(os.path.dirname(path)):
         if other != path:
             state = request("status", other, 0.5)
             if state and state.get("package") == _package() and state.get("setting") == setting():

@@ -41,6 +41,7 @@ hands its work over never imports numpy or numba.
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import json
 import os
@@ -56,6 +57,8 @@ __all__ = [
     "key",
     "launch",
     "mode",
+    "peer_credentials",
+    "peer_is_us",
     "private_dir",
     "receive_exact",
     "request",
@@ -64,6 +67,7 @@ __all__ = [
     "socket_path",
     "spawn",
     "take_lock",
+    "worker_sockets",
 ]
 
 #: Bumped when the messages between caller and worker change (part of the socket's name).
@@ -83,6 +87,12 @@ REFUSED = ".refused"
 #: Largest request [bytes] a worker reads (the environment is most of it).
 MAX_REQUEST = 64 << 20
 HEADER = struct.Struct("!Q")  # length of the JSON message that follows
+#: The hand-over's other messages (lipsl.cli._handover describes the exchange).
+PID = struct.Struct("!q")
+STATUS = struct.Struct("!i")  # >= 0: exit status; < 0: died of the signal -status
+ACK = b"a"
+FDS = b"f"
+GO = b"g"
 _OFF = frozenset({"off", "0", "no", "false"})
 _ON = frozenset({"", "auto", "on", "1", "yes", "true"})
 
@@ -208,17 +218,24 @@ def command_of(argv: list[str]) -> str | None:
     return next((a for a in argv[1:] if not a.startswith("-")), None)
 
 
-def _peer_uid(conn: socket.socket) -> int | None:
+def peer_credentials(conn: socket.socket) -> tuple[int, int] | None:
+    """The pid and uid of the process at the other end (Linux ``SO_PEERCRED``; else None)."""
     if not hasattr(socket, "SO_PEERCRED"):
         return None
     creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
-    return struct.unpack("3i", creds)[1]
+    pid, uid, _ = struct.unpack("3i", creds)
+    return pid, uid
 
 
 def peer_is_us(conn: socket.socket) -> bool:
     """The other end runs as this user (Linux ``SO_PEERCRED``; elsewhere the 0700 directory)."""
-    uid = _peer_uid(conn)
-    return uid is None or uid == os.getuid()
+    creds = peer_credentials(conn)
+    return creds is None or creds[1] == os.getuid()
+
+
+def worker_sockets(directory: str) -> list[str]:
+    """The worker sockets in ``directory`` (every installation's and setting's)."""
+    return glob.glob(os.path.join(directory, "worker-*.sock"))
 
 
 def connect(path: str, timeout: float) -> socket.socket | None:

@@ -8,7 +8,6 @@ starts one at once (and waits until it answers), stops it, or shows its state.
 from __future__ import annotations
 
 import argparse
-import glob
 import json
 import os
 import sys
@@ -77,7 +76,7 @@ def _start(path: str) -> dict:
 
 
 def _stop(path: str, every: bool) -> None:
-    paths = glob.glob(os.path.join(os.path.dirname(path), "worker-*.sock")) if every else [path]
+    paths = _worker.worker_sockets(os.path.dirname(path)) if every else [path]
     stopped = sum(_worker.request("stop", p, 1.0) is not None for p in paths)
     if not every:
         print("lipsl worker: stopped" if stopped else "lipsl worker: none running")
