@@ -350,7 +350,8 @@ def test_sigterm_ends_the_caller_as_it_ends_an_own_process(env):
 def test_an_ignored_signal_stays_ignored(env):
     """A caller started with SIGHUP ignored (``nohup``): the command runs to its end."""
     started(env)
-    args = ["sweep", "--num", "30", "--v0-min", "0.8", "--v0-max", "1.0", "--max-step-length",
+    # Long enough (about 200 x 35 ms) that it is still running when the status is read.
+    args = ["sweep", "--num", "200", "--v0-min", "0.8", "--v0-max", "1.0", "--max-step-length",
             "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
 
     def ignore_hup():
@@ -361,7 +362,7 @@ def test_an_ignored_signal_stays_ignored(env):
     proc.send_signal(signal.SIGHUP)
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 0
-    assert len(out.decode().strip().splitlines()) == 31  # the header and every case
+    assert len(out.decode().strip().splitlines()) == 201  # the header and every case
 
 
 def test_a_failed_write_is_reported_as_by_an_own_process(env):
