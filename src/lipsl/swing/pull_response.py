@@ -46,21 +46,26 @@ def _g_half(x):
     return _g_series(x)
 
 
+#: Taylor coefficients of :func:`_g_series` in ``u = x^4``: ``1/(4k)!`` (of ``g/2``) and
+#: ``1/(4k-1)!`` (of ``g'/2``), ``k = 1..7`` (at ``|x| < 2`` the first omitted term,
+#: ``x^31/31!``, is below 3e-25).
+_A1, _A2, _A3, _A4, _A5, _A6, _A7 = (1.0 / math.factorial(4 * k) for k in range(1, 8))
+_B1, _B2, _B3, _B4, _B5, _B6, _B7 = (1.0 / math.factorial(4 * k - 1) for k in range(1, 8))
+
+
 @njit
 def _g_series(x):
-    """:func:`_g_half` below ``|x| = 2``: Taylor series (no branch, vectorisable in a loop)."""
-    # sum_k x^{4k}/(4k)! and sum_k x^{4k-1}/(4k-1)!, k = 1..7: at |x| < 2 the first omitted
-    # term (x^31/31!) is below 3e-25
-    term = x * x * x / 6.0
-    g = 0.0
-    dg = 0.0
-    for k in range(1, 8):
-        n = 4 * k
-        dg += term
-        term = term * x / n
-        g += term
-        term = term * x * x * x / ((n + 1) * (n + 2) * (n + 3))
-    return g, dg
+    """:func:`_g_half` below ``|x| = 2``: Taylor series (no branch, vectorisable in a loop).
+
+    ``g/2 = u P(u)`` and ``g'/2 = x^3 Q(u)`` with ``u = x^4``, the polynomials ``P`` and
+    ``Q`` of the coefficients above in Horner form: multiplications and additions only (no
+    division in the dependency chain).
+    """
+    x2 = x * x
+    u = x2 * x2
+    p = _A1 + u * (_A2 + u * (_A3 + u * (_A4 + u * (_A5 + u * (_A6 + u * _A7)))))
+    q = _B1 + u * (_B2 + u * (_B3 + u * (_B4 + u * (_B5 + u * (_B6 + u * _B7)))))
+    return u * p, x2 * x * q
 
 
 @njit
