@@ -291,7 +291,7 @@ def _single(groups, ext, three_d, max_steps, family, touchdown):
         if max_steps > 1:  # the planner for a case one step cannot capture
             f, extras = single_multi_step(f, groups, three_d, max_steps, family, touchdown)
         return dict(zip(SINGLE_FIELDS, f, strict=True)), extras
-    if max_steps == 1 and all(np.ndim(v) == 0 for v in ext.values()):
+    if max_steps == 1 and all(type(v) is float or np.ndim(v) == 0 for v in ext.values()):
         # one finite-foot/pull case: the compiled one-step solver
         return solve_foot_single(*groups, ext, family, touchdown)
     return None

@@ -264,19 +264,30 @@ def _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown):
     return row, lat, (x0, v0, y0, vy0, res)
 
 
+_EXTRA_KEYS = ("landing_offset", "landing_in_region", "capture_region_min", "capture_region_max")
+#: Per plane: the output columns (land, capture, label, lo, hi) and the extras' keys of
+#: :func:`_single_extras` (offset, label, region min, region max).
+_PLANE_KEYS = {
+    plane: (
+        tuple(_COL[f"{c}_{plane}"] for c in ("land", "capture", "label", "lo", "hi")),
+        tuple(f"{k}{sfx}" for k in _EXTRA_KEYS),
+    )
+    for plane, sfx in (("x", ""), ("y", "_y"))
+}
+
+
 def _single_extras(o, ext, lat, state, step):
     """The extras of one case (region per plane, lift-off state of a pull), as floats."""
     extras: dict = {}
     if "cop_front" in ext or "cop_medial" in ext:
         for plane in ("x", "y") if lat else ("x",):
-            sfx = "" if plane == "x" else "_y"
-            lo, hi = o[_COL[f"lo_{plane}"]], o[_COL[f"hi_{plane}"]]
-            cap = o[_COL[f"capture_{plane}"]]
-            extras[f"landing_offset{sfx}"] = o[_COL[f"land_{plane}"]] - cap if step else None
-            label = _LABELS[plane][int(o[_COL[f"label_{plane}"]])] if step else None
-            extras[f"landing_in_region{sfx}"] = label
-            extras[f"capture_region_min{sfx}"] = min(lo, hi) if step else None
-            extras[f"capture_region_max{sfx}"] = hi if step else None
+            (c_land, c_cap, c_label, c_lo, c_hi), keys = _PLANE_KEYS[plane]
+            if step:
+                lo, hi = o[c_lo], o[c_hi]
+                values = (o[c_land] - o[c_cap], _LABELS[plane][int(o[c_label])], min(lo, hi), hi)
+            else:
+                values = (None, None, None, None)
+            extras.update(zip(keys, values, strict=True))
     if "pull_force" in ext:
         x0, v0, y0, vy0, res = state
         lift = {"x0": x0, "v0": v0}
@@ -297,10 +308,10 @@ def solve_foot_single(sagittal, lateral, side, body, bounds, legs, ext, family, 
     ext = {k: float(v) for k, v in ext.items()}
     w = body.omega
     row, lat, state = _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown)
-    p = np.array([row])
-    th = np.array([w * bounds.min_duration, w * bounds.max_duration])
-    out = np.empty((1, F.N_OUT))
-    F.solve_row(p, th, out, F.region_table(), _scratch())
+    p, th, out, work = _buffers()
+    p[0] = row
+    th[0], th[1] = w * bounds.min_duration, w * bounds.max_duration
+    F.solve_row(p, th, out, F.region_table(), work)
     o = out[0].tolist()
     status = int(o[0])
     step, no_step = status == F.STEP, status == F.NO_STEP
@@ -335,10 +346,11 @@ _DERIVED = [0.0] * (F.R.N_PARAMS - 22)
 _LOCAL = threading.local()
 
 
-def _scratch() -> np.ndarray:
-    """Scratch of the search's grid values for the calling thread."""
+def _buffers() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The calling thread's arrays of one case: row, duration bounds, answer, grid scratch."""
     try:
-        return _LOCAL.work
+        return _LOCAL.buffers
     except AttributeError:
-        _LOCAL.work = np.empty(capture_table().shape[1])
-        return _LOCAL.work
+        work = np.empty(capture_table().shape[1])
+        _LOCAL.buffers = (np.empty((1, F.N_CASE)), np.empty(2), np.empty((1, F.N_OUT)), work)
+        return _LOCAL.buffers
