@@ -12,11 +12,11 @@ both step lengths bind, where optima often lie, is the side ``s = 1``. The reduc
 :func:`lipsl.recovery.torque_plan.plan_at`) is tabulated on a grid of the square (as many
 points a side as a spacing :data:`GRID` of the durations gives); the best separated discrete
 local minima (:data:`N_STARTS`, points next to the region without a plan included) start a
-bounded Nelder-Mead search (SciPy), which copes with ``F* = +inf`` where a swing cannot
-reach and with optima on the sides. No grid point with a plan: the least bound that admits
-one is tabulated and minimised the same way (a window narrower than the grid); below the
-bound, a plan from there, else none, with that least bound. The answer is the plan at the
-best refined durations, as an output row of the planner
+bounded Nelder-Mead search (compiled, :mod:`lipsl.recovery.simplex`), which copes with
+``F* = +inf`` where a swing cannot reach and with optima on the sides. No grid point with a
+plan: the least bound that admits one is tabulated and minimised the same way (a window
+narrower than the grid); below the bound, a plan from there, else none, with that least
+bound. The answer is the plan at the best refined durations, as an output row of the planner
 (:func:`lipsl.recovery.plan_layout.n_out`), decoded by :func:`lipsl.recovery.step_plan.decode`.
 """
 
@@ -27,8 +27,10 @@ import math
 
 import numpy as np
 
+from ..model.compiled import njit
 from ..swing.cost import TORQUE_RTOL
 from . import plan_layout as L
+from . import simplex
 from .multistep import case_row, plan_rows
 from .step_plan import StepPlan, decode, infeasible, row_info
 from .torque_plan import N_RES, bound_grid, least_bound, plan_at, plan_grid, plan_workspace
@@ -45,26 +47,55 @@ XATOL, FRTOL = 1e-11, 1e-14
 MAX_EVALS = 2000
 
 
+@njit
+def square_durations(sq, r, s):
+    """``(Theta_1, Theta_2)`` of the point ``(r, s)`` of the unit square.
+
+    ``sq = (lo, hi, l_max, |xi_0|, Theta_1^max)`` (:class:`_Square`).
+    """
+    lo, hi, lmax, xi0, t1max = sq
+    t1 = lo + r * (t1max - lo)
+    t2max = hi
+    gap = xi0 * math.exp(t1) - lmax
+    if math.isfinite(lmax) and gap > 0.0:
+        t2max = min(hi, math.log(lmax / gap))
+    return t1, lo + s * (max(t2max, lo) - lo)
+
+
+@njit
+def _plan_cost(r, s, ctx):
+    """``F*`` at the point ``(r, s)``: the best plan's cost, ``inf`` without one [m^2]."""
+    row, u_max, sq, ws, res = ctx
+    t1, t2 = square_durations(sq, r, s)
+    plan_at(row, t1, t2, u_max, ws, res)
+    return res[1] if res[0] == 1.0 else math.inf
+
+
+@njit
+def _gauge_cost(r, s, ctx):
+    """The least bound at ``(r, s)`` over ``u_max`` [-] (:func:`least_bound`, capped)."""
+    row, u_max, sq, ws = ctx
+    t1, t2 = square_durations(sq, r, s)
+    return least_bound(row, t1, t2, 2.0 * u_max, ws) / u_max
+
+
 class _Square:
     """The map of the unit square ``(r, s)`` onto the durations the step lengths allow."""
 
     def __init__(self, row):
-        self.lo, self.hi = float(row[L.LO]), float(row[L.HI])
-        self.lmax = float(row[L.LMAX])
-        self.xi0 = abs(float(row[L.STATE] + row[L.STATE + 1]))
-        self.t1max = self.hi
-        if math.isfinite(self.lmax) and self.xi0 > 0.0:
-            reach = math.log(self.lmax * (1 + math.exp(-self.lo)) / self.xi0)
-            self.t1max = max(self.lo, min(self.hi, reach))  # below lo: no plan (inf costs)
+        lo, hi = float(row[L.LO]), float(row[L.HI])
+        lmax = float(row[L.LMAX])
+        xi0 = abs(float(row[L.STATE] + row[L.STATE + 1]))
+        t1max = hi
+        if math.isfinite(lmax) and xi0 > 0.0:
+            reach = math.log(lmax * (1 + math.exp(-lo)) / xi0)
+            t1max = max(lo, min(hi, reach))  # below lo: no plan (inf costs)
+        self.lo, self.hi = lo, hi
+        self.params = (lo, hi, lmax, xi0, t1max)
 
     def durations(self, r, s):
         """``(Theta_1, Theta_2)`` of ``(r, s)``."""
-        t1 = self.lo + r * (self.t1max - self.lo)
-        t2max = self.hi
-        gap = self.xi0 * math.exp(t1) - self.lmax
-        if math.isfinite(self.lmax) and gap > 0.0:
-            t2max = min(self.hi, math.log(self.lmax / gap))
-        return t1, self.lo + s * (max(t2max, self.lo) - self.lo)
+        return square_durations(self.params, float(r), float(s))
 
     def grid(self):
         """Grid of the square: ``Theta_1`` (n,) and ``Theta_2`` (n, n) [-]."""
@@ -98,29 +129,14 @@ def _starts(vals: np.ndarray) -> list[tuple[int, int]]:
     return chosen
 
 
-def _refine(cost, start, scale, size, xatol=XATOL):
+def _refine(cost, ctx, start, scale, size, xatol=XATOL):
     """Bounded Nelder-Mead from ``start`` (simplex of ``size``); the best point and cost."""
-    from scipy.optimize import minimize  # imported here: it would slow every CLI start
-
-    simplex = [np.array(start, float)]
+    simplex_ = np.empty((3, 2))
+    simplex_[:] = start
     for k in range(2):
-        v = np.array(start, float)
-        v[k] += size if v[k] + size <= 1.0 else -size
-        simplex.append(v)
-    res = minimize(
-        cost,
-        np.asarray(start, float),
-        method="Nelder-Mead",
-        bounds=[(0.0, 1.0), (0.0, 1.0)],
-        options={
-            "initial_simplex": np.array(simplex),
-            "xatol": xatol,
-            "fatol": FRTOL * scale,
-            "maxiter": MAX_EVALS,
-            "maxfev": MAX_EVALS,
-        },
-    )
-    return np.clip(res.x, 0.0, 1.0), float(res.fun)
+        simplex_[k + 1, k] += size if start[k] + size <= 1.0 else -size
+    r, s, f, _ = simplex.minimize(cost, ctx, simplex_, 0.0, 1.0, xatol, FRTOL * scale, MAX_EVALS)
+    return (r, s), f
 
 
 def _feasible_point(row, u_max, sq):
@@ -135,15 +151,10 @@ def _feasible_point(row, u_max, sq):
     vals = np.empty(t2.shape)
     bound_grid(row, 2.0 * u_max, t1, t2, vals)
     vals[vals > 2.0 * u_max] = np.inf
-    ws = plan_workspace()
+    ctx = (row, float(u_max), sq.params, plan_workspace())
     least = float(np.min(vals))
-
-    def gauge(rs):
-        t = sq.durations(float(rs[0]), float(rs[1]))
-        return least_bound(row, t[0], t[1], 2.0 * u_max, ws) / u_max
-
     for i, j in _starts(vals):
-        rs, g = _refine(gauge, (u[i], u[j]), 1e4, 0.5 * u[1], xatol=1e-9)
+        rs, g = _refine(_gauge_cost, ctx, (u[i], u[j]), 1e4, 0.5 * u[1], xatol=1e-9)
         least = min(least, g * u_max)
         if g < 1.0 - 1e-9:
             return rs, least
@@ -183,16 +194,11 @@ def torque_plan_row(row: np.ndarray, u_max: float):
             return out, least
         starts = [(tuple(rs), 1.0, 1e-3)]
     ws, res = plan_workspace(), np.zeros(N_RES)
-
-    def cost(rs):
-        th = sq.durations(float(rs[0]), float(rs[1]))
-        plan_at(row, th[0], th[1], u_max, ws, res)
-        return res[1] if res[0] == 1.0 else math.inf
-
+    ctx = (row, float(u_max), sq.params, ws, res)
     best_th, best = None, math.inf
     for start, scale, size in starts:
-        rs, _ = _refine(cost, start, scale, size)
-        f, th = cost(rs), sq.durations(float(rs[0]), float(rs[1]))
+        rs, _ = _refine(_plan_cost, ctx, start, scale, size)
+        f, th = _plan_cost(rs[0], rs[1], ctx), sq.durations(*rs)
         if f < best or (f <= best * (1 + 1e-11) and sum(th) < sum(best_th)):
             best_th, best = th, f
     plan_at(row, best_th[0], best_th[1], u_max, ws, res)
