@@ -160,7 +160,7 @@ def test_the_first_call_starts_a_worker_for_the_next(env):
 def test_ctrl_c_reaches_the_command(env):
     """SIGINT to the caller interrupts the command in the worker: status 130, one line."""
     started(env)
-    args = ["sweep", "--num", "400", "--v0-min", "0.8", "--v0-max", "1.0",
+    args = ["sweep", "--num", "4000", "--v0-min", "0.8", "--v0-max", "1.0",
             "--max-step-length", "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
     proc = subprocess.Popen(
         [*LIPSL, *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE
@@ -306,7 +306,9 @@ def test_the_warm_up_leaves_no_threads_behind():
     assert out.stdout.split() == ["1", "False"]
 
 
-LONG_SWEEP = ["sweep", "--num", "400", "--v0-min", "0.8", "--v0-max", "1.0",
+#: Torque-limited two-step plans, about 15 ms a case here: far longer than any test waits for
+#: (every test that runs it ends it early), whatever the machine's speed.
+LONG_SWEEP = ["sweep", "--num", "4000", "--v0-min", "0.8", "--v0-max", "1.0",
               "--max-step-length", "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
 
 
@@ -350,8 +352,8 @@ def test_sigterm_ends_the_caller_as_it_ends_an_own_process(env):
 def test_an_ignored_signal_stays_ignored(env):
     """A caller started with SIGHUP ignored (``nohup``): the command runs to its end."""
     started(env)
-    # Long enough (about 200 x 35 ms) that it is still running when the status is read.
-    args = ["sweep", "--num", "200", "--v0-min", "0.8", "--v0-max", "1.0", "--max-step-length",
+    # Long enough (about 400 x 15 ms here) that it is still running when the status is read.
+    args = ["sweep", "--num", "400", "--v0-min", "0.8", "--v0-max", "1.0", "--max-step-length",
             "0.45", "--max-steps", "2", "--max-torque", "40"]  # fmt: skip
 
     def ignore_hup():
@@ -362,7 +364,7 @@ def test_an_ignored_signal_stays_ignored(env):
     proc.send_signal(signal.SIGHUP)
     out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 0
-    assert len(out.decode().strip().splitlines()) == 201  # the header and every case
+    assert len(out.decode().strip().splitlines()) == 401  # the header and every case
 
 
 def test_a_failed_write_is_reported_as_by_an_own_process(env):

@@ -12,7 +12,7 @@ both step lengths bind, where optima often lie, is the side ``s = 1``. The reduc
 :func:`lipsl.recovery.torque_plan.plan_at`) is tabulated on a grid of the square (as many
 points a side as a spacing :data:`GRID` of the durations gives); the best separated discrete
 local minima (:data:`N_STARTS`, points next to the region without a plan included) start a
-bounded Nelder-Mead search (compiled, :mod:`lipsl.recovery.simplex`), which copes with
+bounded Nelder-Mead search (compiled, :mod:`lipsl.recovery.torque_plan_refine`), which copes with
 ``F* = +inf`` where a swing cannot reach and with optima on the sides. No grid point with a
 plan: the least bound that admits one is tabulated and minimised the same way (a window
 narrower than the grid); below the bound, a plan from there, else none, with that least
@@ -27,13 +27,12 @@ import math
 
 import numpy as np
 
-from ..model.compiled import njit
 from ..swing.cost import TORQUE_RTOL
 from . import plan_layout as L
-from . import simplex
 from .multistep import case_row, plan_rows
 from .step_plan import StepPlan, decode, infeasible, row_info
-from .torque_plan import N_RES, bound_grid, least_bound, plan_at, plan_grid, plan_workspace
+from .torque_plan import N_RES, bound_grid, plan_at, plan_grid, plan_workspace
+from .torque_plan_refine import GAUGE, PLAN, cost, minimize, square_durations
 
 __all__ = ["GRID", "N_STARTS", "torque_plan_row", "torque_two_step"]
 
@@ -45,38 +44,6 @@ N_STARTS = 3
 XATOL, FRTOL = 1e-11, 1e-14
 #: Nelder-Mead's evaluations at most, per start.
 MAX_EVALS = 2000
-
-
-@njit
-def square_durations(sq, r, s):
-    """``(Theta_1, Theta_2)`` of the point ``(r, s)`` of the unit square.
-
-    ``sq = (lo, hi, l_max, |xi_0|, Theta_1^max)`` (:class:`_Square`).
-    """
-    lo, hi, lmax, xi0, t1max = sq
-    t1 = lo + r * (t1max - lo)
-    t2max = hi
-    gap = xi0 * math.exp(t1) - lmax
-    if math.isfinite(lmax) and gap > 0.0:
-        t2max = min(hi, math.log(lmax / gap))
-    return t1, lo + s * (max(t2max, lo) - lo)
-
-
-@njit
-def _plan_cost(r, s, ctx):
-    """``F*`` at the point ``(r, s)``: the best plan's cost, ``inf`` without one [m^2]."""
-    row, u_max, sq, ws, res = ctx
-    t1, t2 = square_durations(sq, r, s)
-    plan_at(row, t1, t2, u_max, ws, res)
-    return res[1] if res[0] == 1.0 else math.inf
-
-
-@njit
-def _gauge_cost(r, s, ctx):
-    """The least bound at ``(r, s)`` over ``u_max`` [-] (:func:`least_bound`, capped)."""
-    row, u_max, sq, ws = ctx
-    t1, t2 = square_durations(sq, r, s)
-    return least_bound(row, t1, t2, 2.0 * u_max, ws) / u_max
 
 
 class _Square:
@@ -129,32 +96,32 @@ def _starts(vals: np.ndarray) -> list[tuple[int, int]]:
     return chosen
 
 
-def _refine(cost, ctx, start, scale, size, xatol=XATOL):
-    """Bounded Nelder-Mead from ``start`` (simplex of ``size``); the best point and cost."""
-    simplex_ = np.empty((3, 2))
-    simplex_[:] = start
+def _refine(kind, ctx, start, scale, size, xatol=XATOL):
+    """Bounded Nelder-Mead of ``kind`` from ``start`` (simplex of ``size``): point and cost."""
+    simplex = np.empty((3, 2))
+    simplex[:] = start
     for k in range(2):
-        simplex_[k + 1, k] += size if start[k] + size <= 1.0 else -size
-    r, s, f, _ = simplex.minimize(cost, ctx, simplex_, 0.0, 1.0, xatol, FRTOL * scale, MAX_EVALS)
+        simplex[k + 1, k] += size if start[k] + size <= 1.0 else -size
+    r, s, f, _ = minimize(kind, ctx, simplex, xatol, FRTOL * scale, MAX_EVALS)
     return (r, s), f
 
 
 def _feasible_point(row, u_max, sq):
     """No grid point has a plan: look for a window narrower than the grid.
 
-    The least bound at each grid point (:func:`least_bound`, the maximum of the two swings'
-    minimum bounds minimised over the landing) is tabulated and minimised by Nelder-Mead
-    from its discrete local minima below ``2 u_max``. Returns a point ``(r, s)`` with a plan
-    (or ``None``) and the least bound found [m].
+    The least bound at each grid point (:func:`~lipsl.recovery.torque_plan.least_bound`, the
+    maximum of the two swings' minimum bounds minimised over the landing) is tabulated and
+    minimised by Nelder-Mead from its discrete local minima below ``2 u_max``. Returns a
+    point ``(r, s)`` with a plan (or ``None``) and the least bound found [m].
     """
     u, t1, t2 = sq.grid()
     vals = np.empty(t2.shape)
     bound_grid(row, 2.0 * u_max, t1, t2, vals)
     vals[vals > 2.0 * u_max] = np.inf
-    ctx = (row, float(u_max), sq.params, plan_workspace())
+    ctx = (row, float(u_max), sq.params, plan_workspace(), np.zeros(N_RES))
     least = float(np.min(vals))
     for i, j in _starts(vals):
-        rs, g = _refine(_gauge_cost, ctx, (u[i], u[j]), 1e4, 0.5 * u[1], xatol=1e-9)
+        rs, g = _refine(GAUGE, ctx, (u[i], u[j]), 1e4, 0.5 * u[1], xatol=1e-9)
         least = min(least, g * u_max)
         if g < 1.0 - 1e-9:
             return rs, least
@@ -197,8 +164,8 @@ def torque_plan_row(row: np.ndarray, u_max: float):
     ctx = (row, float(u_max), sq.params, ws, res)
     best_th, best = None, math.inf
     for start, scale, size in starts:
-        rs, _ = _refine(_plan_cost, ctx, start, scale, size)
-        f, th = _plan_cost(rs[0], rs[1], ctx), sq.durations(*rs)
+        rs, _ = _refine(PLAN, ctx, start, scale, size)
+        f, th = cost(PLAN, rs[0], rs[1], ctx), sq.durations(*rs)
         if f < best or (f <= best * (1 + 1e-11) and sum(th) < sum(best_th)):
             best_th, best = th, f
     plan_at(row, best_th[0], best_th[1], u_max, ws, res)
