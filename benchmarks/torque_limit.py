@@ -46,7 +46,20 @@ def torque_limit_rows(n_batch: int, n_single: int, repeat: int) -> None:
     def per_call(fn, n):
         return best_time(lambda: [fn() for _ in range(n)], repeat) / n
 
-    core = per_call(lambda: lipsl.predict(0.6), 20 * n_single)
+    def core_fn():
+        return lipsl.predict(0.6)
+
+    def paired(fn, n):
+        """Best per-call times of ``fn`` and of the core, measured in turns (a burst of load
+        on a shared machine then slows both alike instead of one row)."""
+        t_fn = t_core = math.inf
+        for _ in range(repeat):
+            t_core = min(t_core, best_time(lambda: [core_fn() for _ in range(20 * n_single)], 1))
+            t_fn = min(t_fn, best_time(lambda: [fn() for _ in range(n)], 1) / n)
+        return t_fn, t_core / (20 * n_single)
+
+    core_fn()
+    core = per_call(core_fn, 20 * n_single)
     singles = [
         ("torque limit, max_torque=10, v0=0.4", lambda: lipsl.predict(0.4, max_torque=10.0)),
         (
@@ -91,11 +104,12 @@ def torque_limit_rows(n_batch: int, n_single: int, repeat: int) -> None:
     ok_3d = torque_limited_hat(*args, lateral=lat)["feasible"].mean()
     print()
     print(f"torque limit vs the point-foot core (same run); core single call {core * 1e6:.1f} us")
+    print("(each single-call ratio to the core's single call timed in turns with it)")
     print(f"{'single call':52s} {'us':>10s} {'x core':>8s}")
     for name, fn in singles:
         fn()
-        t = per_call(fn, n_single)
-        print(f"{name:52s} {t * 1e6:10.1f} {t / core:8.1f}")
+        t, t_core = paired(fn, n_single)
+        print(f"{name:52s} {t * 1e6:10.1f} {t / t_core:8.1f}")
     # a 3D bound (one per plane) and two steps under a bound (tens of ms: fewer calls)
     for name, kw, n in (
         ("torque limit 3D (vy0 -0.2, swing_y0 -0.2)",
@@ -104,8 +118,8 @@ def torque_limit_rows(n_batch: int, n_single: int, repeat: int) -> None:
          dict(v0=1.0, max_step_length=0.45, max_steps=2, max_torque=40.0), 5),
     ):  # fmt: skip
         lipsl.predict(**kw)
-        t = per_call(lambda kw=kw: lipsl.predict(**kw), n)
-        print(f"{name:52s} {t * 1e6:10.1f} {t / core:8.1f}")
+        t, t_core = paired(lambda kw=kw: lipsl.predict(**kw), n)
+        print(f"{name:52s} {t * 1e6:10.1f} {t / t_core:8.1f}")
     head = f"batch ({n_batch:,} random cases)"
     print(f"{head:52s} {'cases/s':>10s} {'x core':>8s}")
     for name, t in (
