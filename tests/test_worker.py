@@ -517,6 +517,39 @@ def test_a_stopped_child_dies_with_its_caller(env):
     assert _running(env, 0, 10.0)
 
 
+def _state_of(pid: int) -> str:
+    stat = Path(f"/proc/{pid}/stat").read_text()
+    return stat[stat.rindex(")") + 2]
+
+
+def _wait_state(pid: int, stopped: bool, timeout: float = 10.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while (_state_of(pid) == "T") != stopped and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return (_state_of(pid) == "T") == stopped
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc")
+def test_a_stopped_caller_stops_its_child(env):
+    """``kill -STOP`` of the caller (it cannot relay that one): the worker stops the child
+    within a tick and resumes it after ``kill -CONT``; the command then runs on."""
+    state = started(env)
+    proc = subprocess.Popen([*LIPSL, *LONG_SWEEP], env=env, stdout=subprocess.DEVNULL)
+    try:
+        assert _running(env, 1)
+        child = _child_of(state["pid"])
+        assert _state_of(child) != "T"
+        os.kill(proc.pid, signal.SIGSTOP)
+        assert _wait_state(child, True)
+        os.kill(proc.pid, signal.SIGCONT)
+        assert _wait_state(child, False)
+        assert proc.poll() is None and status(env)["commands_running"] == 1
+    finally:
+        proc.kill()
+        proc.wait(timeout=10)
+    assert _running(env, 0, 10.0)
+
+
 @pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs /proc")
 def test_a_child_killed_by_a_signal_ends_its_caller_alike(env):
     """The child dies of SIGKILL (e.g. the OOM killer): the caller dies of SIGKILL too."""

@@ -5,8 +5,9 @@ loads the compiled core from numba's disk cache), checks that it has its socket'
 then only accepts connections, forks and reaps: it never runs a command itself, so that no
 command's state (module globals, matplotlib figures, warning registries, random state)
 reaches the next one. The children are :func:`lipsl.cli._child.run_child`. The parent keeps
-each child's connection: it kills a child whose caller has died (even a stopped one) and
-tells the caller when its child died of a signal.
+each child's connection: it kills a child whose caller has died (even a stopped one), tells
+the caller when its child died of a signal, and stops a child while its caller is stopped
+(``kill -STOP``, which the caller cannot relay as it relays Ctrl-Z), then resumes it.
 """
 
 from __future__ import annotations
@@ -54,20 +55,24 @@ def warm_up() -> None:
 
 
 def _caller(conn: socket.socket):
-    """A handle on the caller's process: a pidfd (Linux), else its pid; None if unknown."""
+    """The caller's process: ``(kind, handle, pid)``, the handle a pidfd (Linux) or the pid.
+
+    None if unknown.
+    """
     creds = peer_credentials(conn)
     if creds is None:
         return None
+    pid = creds[0]
     try:
-        return ("fd", os.pidfd_open(creds[0])) if hasattr(os, "pidfd_open") else ("pid", creds[0])
+        return ("fd", os.pidfd_open(pid), pid) if hasattr(os, "pidfd_open") else ("pid", pid, pid)
     except OSError:
-        return ("pid", creds[0])
+        return ("pid", pid, pid)
 
 
 def _caller_gone(caller) -> bool:
     if caller is None:
         return False
-    kind, handle = caller
+    kind, handle, _ = caller
     if kind == "fd":
         return bool(select.select([handle], [], [], 0)[0])
     try:
@@ -79,6 +84,17 @@ def _caller_gone(caller) -> bool:
     return False
 
 
+def _stopped(pid: int) -> bool | None:
+    """Whether the process ``pid`` is stopped by a signal (state ``T``); None if unknown."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            stat = f.read()
+    except OSError:
+        return None
+    end = stat.rfind(b")")  # the command name may hold spaces and parentheses
+    return stat[end + 2 : end + 3] == b"T"
+
+
 class Worker:
     """The serving loop's state: socket, lock, children (pid: connection, caller), counters."""
 
@@ -86,6 +102,7 @@ class Worker:
         self.path, self.lock = path, lock
         self.idle = idle_seconds()
         self.children: dict[int, tuple[socket.socket, object]] = {}
+        self.held: set[int] = set()  # children stopped because their caller is stopped
         self.started = self.last = time.monotonic()
         self.served = 0
         self.listener: socket.socket | None = None
@@ -99,6 +116,7 @@ class Worker:
 
     def _forget(self, pid: int) -> None:
         conn, caller = self.children.pop(pid)
+        self.held.discard(pid)
         conn.close()
         if caller is not None and caller[0] == "fd":
             os.close(caller[1])
@@ -111,6 +129,8 @@ class Worker:
             if not done:
                 if _caller_gone(caller):
                     os.kill(pid, signal.SIGKILL)  # also a stopped child (Ctrl-Z, then kill -9)
+                else:
+                    self._follow(pid, caller)
                 continue
             code = os.waitstatus_to_exitcode(wait_status)
             if code < 0:  # died of a signal: its caller dies of the same
@@ -120,6 +140,16 @@ class Worker:
                     pass
             self.served += code == RAN or code < 0  # it ran (a declined child exits DECLINED)
             self._forget(pid)
+
+    def _follow(self, pid: int, caller) -> None:
+        """Stop the child ``pid`` while its caller is stopped; resume it when it runs again."""
+        stopped = None if caller is None else _stopped(caller[2])
+        if stopped and pid not in self.held:
+            os.kill(pid, signal.SIGSTOP)
+            self.held.add(pid)
+        elif stopped is False and pid in self.held:
+            os.kill(pid, signal.SIGCONT)
+            self.held.discard(pid)
 
     def run(self, conn: socket.socket, message: dict) -> None:
         """Acknowledge, take the caller's descriptors, fork the child."""
