@@ -209,17 +209,25 @@ def _fields(out, a, p, w, t_min, t_max, n, lateral, state):
     return fields, extras
 
 
+_EXTRA_KEYS = ("landing_offset", "landing_in_region", "capture_region_min", "capture_region_max")
+#: Per plane: the output columns (land, capture, label, lo, hi) and the extras' keys of
+#: :func:`_region_extras` and :func:`_single_extras` (offset, label, region min, region max).
+_PLANE_KEYS = {
+    plane: (
+        tuple(_COL[f"{c}_{plane}"] for c in ("land", "capture", "label", "lo", "hi")),
+        tuple(f"{k}{sfx}" for k in _EXTRA_KEYS),
+    )
+    for plane, sfx in (("x", ""), ("y", "_y"))
+}
+
+
 def _region_extras(out, step, plane):
-    sfx = "" if plane == "x" else "_y"
-    offset = np.where(step, out[_COL[f"land_{plane}"]] - out[_COL[f"capture_{plane}"]], np.nan)
-    label = _LABELS[plane][np.where(step, out[_COL[f"label_{plane}"]], _NO_LABEL).astype(np.int64)]
-    lo, hi = out[_COL[f"lo_{plane}"]], out[_COL[f"hi_{plane}"]]
-    return {
-        f"landing_offset{sfx}": offset,
-        f"landing_in_region{sfx}": label,
-        f"capture_region_min{sfx}": np.where(step, np.minimum(lo, hi), np.nan),
-        f"capture_region_max{sfx}": np.where(step, hi, np.nan),
-    }
+    (c_land, c_cap, c_label, c_lo, c_hi), keys = _PLANE_KEYS[plane]
+    offset = np.where(step, out[c_land] - out[c_cap], np.nan)
+    label = _LABELS[plane][np.where(step, out[c_label], _NO_LABEL).astype(np.int64)]
+    lo, hi = out[c_lo], out[c_hi]
+    values = (offset, label, np.where(step, np.minimum(lo, hi), np.nan), np.where(step, hi, np.nan))
+    return dict(zip(keys, values, strict=True))
 
 
 def _liftoff_columns(a, n, state, lateral):
@@ -264,18 +272,6 @@ def _single_row(sagittal, lateral, side, body, legs, ext, family, touchdown):
     return row, lat, (x0, v0, y0, vy0, res)
 
 
-_EXTRA_KEYS = ("landing_offset", "landing_in_region", "capture_region_min", "capture_region_max")
-#: Per plane: the output columns (land, capture, label, lo, hi) and the extras' keys of
-#: :func:`_single_extras` (offset, label, region min, region max).
-_PLANE_KEYS = {
-    plane: (
-        tuple(_COL[f"{c}_{plane}"] for c in ("land", "capture", "label", "lo", "hi")),
-        tuple(f"{k}{sfx}" for k in _EXTRA_KEYS),
-    )
-    for plane, sfx in (("x", ""), ("y", "_y"))
-}
-
-
 def _single_extras(o, ext, lat, state, step):
     """The extras of one case (region per plane, lift-off state of a pull), as floats."""
     extras: dict = {}
@@ -290,12 +286,9 @@ def _single_extras(o, ext, lat, state, step):
             extras.update(zip(keys, values, strict=True))
     if "pull_force" in ext:
         x0, v0, y0, vy0, res = state
-        lift = {"x0": x0, "v0": v0}
-        if lat:
-            lift.update(y0=y0, vy0=vy0)
-        lift["time"] = ext.get("pull_onset", 0.0) + ext["reaction_time"]
-        lift["pull_residual"] = res
-        extras["liftoff_state"] = lift
+        time = ext.get("pull_onset", 0.0) + ext["reaction_time"]
+        cols = {"x0": x0, "v0": v0, "y0": y0, "vy0": vy0, "time": time, "pull_residual": res}
+        extras["liftoff_state"] = {k: cols[k] for k in (KEYS_3D if lat else KEYS)}
     return extras
 
 
